@@ -1,0 +1,243 @@
+"""The assembled sail model: system matrices M_eq, G_eq, K_eq at any (L, L̇, L̈).
+
+MODEL.md §5–7. Every system matrix is a fixed linear combination of nine constant matrices
+(the lifted quadrant and boom integrals) with scalar coefficients of (L, L̇, L̈):
+
+    M_eq = μL² U_aa + ρL U_m
+    G_eq = 2μLL̇ U_aa + ρL̇ U_m + μLL̇ (U_ab − U_abᵀ) + ρL̇ (U_g − U_gᵀ)
+    K_eq = μ(L̇² + LL̈) U_ab + ρL̈ U_g + σ̄hL/L0 U_ten − σ̄A/L0 U_pre + EI/L³ U_bend
+           − μL̇² U_bb − ρL̇²/L U_tr
+
+where U_aa, U_ab, U_bb, U_ten are lifted membrane integrals (each quadrant once), U_m, U_g,
+U_tr, U_bend are the boom integrals placed once per boom, and U_pre places the preload
+integral once per adjacent quadrant (MODEL.md §6). :meth:`SailModel.coefficients` exposes the
+scalars so that fast integrators can combine the constants themselves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import NamedTuple
+
+import numpy as np
+
+from .basis import MembraneBasisKind, cantilever_modes
+from .layout import FULL_SAIL, DofMap, Layout, boom_block_diagonal, lift
+from .params import SailParameters
+from .quadrant import QuadrantIntegrals, quadrant_integrals
+
+#: Order of the constant matrices in :attr:`SystemConstants.stack` and of
+#: :meth:`SailModel.coefficients`.
+CONSTANT_NAMES = ("aa", "ab", "bb", "tension", "boom_mass", "boom_gyro", "boom_transport",
+                  "boom_preload", "boom_bending")  # fmt: skip
+
+
+class EquationMatrices(NamedTuple):
+    mass: np.ndarray
+    gyroscopic: np.ndarray
+    stiffness: np.ndarray
+
+
+@dataclass(frozen=True)
+class SystemConstants:
+    """The nine constant n̄ × n̄ matrices of the system (independent of material constants)."""
+
+    integrals: QuadrantIntegrals
+    layout: Layout
+    dofs: DofMap
+    stack: np.ndarray  # (9, n̄, n̄) in CONSTANT_NAMES order
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.stack[CONSTANT_NAMES.index(name)]
+
+
+def build_constants(integrals: QuadrantIntegrals, layout: Layout) -> SystemConstants:
+    dofs = DofMap(layout, integrals.boom_modes, integrals.membrane_modes)
+    mem, boom = integrals.membrane, integrals.boom
+    adjacency = {b: float(layout.adjacent_quadrants(b)) for b in layout.booms}
+    stack = np.stack(
+        [
+            lift(mem.aa, dofs),
+            lift(mem.ab, dofs),
+            lift(mem.bb, dofs),
+            lift(mem.tension, dofs),
+            boom_block_diagonal(boom.mass, dofs),
+            boom_block_diagonal(boom.gyro, dofs),
+            boom_block_diagonal(boom.transport, dofs),
+            boom_block_diagonal(boom.preload, dofs, adjacency),
+            boom_block_diagonal(boom.bending, dofs),
+        ]
+    )
+    stack.flags.writeable = False
+    return SystemConstants(integrals=integrals, layout=layout, dofs=dofs, stack=stack)
+
+
+def _check_length(length: float) -> None:
+    if not np.isfinite(length) or length <= 0:
+        raise ValueError(f"boom length must be a finite positive number of metres, got {length}")
+
+
+@dataclass(frozen=True)
+class SailModel:
+    """A sail's reduced-order model. Immutable; :meth:`with_parameters` re-parameterises it
+    cheaply (the constant integrals are shared)."""
+
+    params: SailParameters
+    constants: SystemConstants = field(repr=False)
+
+    # -- construction ---------------------------------------------------------------------
+    @classmethod
+    def build(
+        cls,
+        params: SailParameters | None = None,
+        boom_modes: int = 4,
+        membrane_modes: int = 16,
+        membrane_basis: MembraneBasisKind = "square-sine",
+        layout: Layout = FULL_SAIL,
+        quadrature_order: int | None = None,
+    ) -> SailModel:
+        integrals = quadrant_integrals(boom_modes, membrane_modes, membrane_basis, quadrature_order)
+        return cls(params or SailParameters(), build_constants(integrals, layout))
+
+    def with_parameters(self, **changes) -> SailModel:
+        return replace(self, params=self.params.replace(**changes))
+
+    def with_layout(self, layout: Layout) -> SailModel:
+        return replace(self, constants=build_constants(self.constants.integrals, layout))
+
+    # -- bookkeeping ----------------------------------------------------------------------
+    @property
+    def layout(self) -> Layout:
+        return self.constants.layout
+
+    @property
+    def dofs(self) -> DofMap:
+        return self.constants.dofs
+
+    @property
+    def size(self) -> int:
+        return self.dofs.size
+
+    @property
+    def boom_modes(self) -> int:
+        return self.constants.integrals.boom_modes
+
+    @property
+    def membrane_modes(self) -> int:
+        return self.constants.integrals.membrane_modes
+
+    @property
+    def membrane_basis(self) -> str:
+        return self.constants.integrals.membrane_basis.kind
+
+    def dof_labels(self) -> list[str]:
+        return self.dofs.labels()
+
+    # -- matrices -------------------------------------------------------------------------
+    def coefficients(
+        self, length: float, rate: float = 0.0, acceleration: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Scalar weights (c_M, c_G, c_K) with M_eq = Σ c_M[i] U_i, K_eq = Σ c_K[i] U_i and
+        G_eq = Σ c_G[i] (U_i or its skew part, see :meth:`gyroscopic_constants`)."""
+        _check_length(length)
+        p = self.params
+        rho, mu = p.boom_linear_density, p.membrane_areal_density
+        L, Ld, Ldd = float(length), float(rate), float(acceleration)
+        L0 = p.reference_length(L)
+        pre = p.tip_prestress * p.boom_cross_section_area / L0 if p.boom_preload else 0.0
+        c_m = np.array([mu * L * L, 0, 0, 0, rho * L, 0, 0, 0, 0])
+        # G_eq = 2μLL̇ U_aa + ρL̇ U_m + μLL̇ (U_ab − U_abᵀ) + ρL̇ (U_g − U_gᵀ)
+        c_g = np.array([2 * mu * L * Ld, mu * L * Ld, 0, 0, rho * Ld, rho * Ld, 0, 0, 0])
+        c_k = np.array(
+            [
+                0.0,
+                mu * (Ld * Ld + L * Ldd),
+                -mu * Ld * Ld,
+                p.tip_prestress * p.membrane_thickness * L / L0,
+                0.0,
+                rho * Ldd,
+                -rho * Ld * Ld / L,
+                -pre,
+                p.boom_bending_stiffness / L**3,
+            ]
+        )
+        return c_m, c_g, c_k
+
+    def gyroscopic_constants(self) -> np.ndarray:
+        """The constants that :meth:`coefficients`' c_G weighs: U_aa, U_ab − U_abᵀ, U_m,
+        U_g − U_gᵀ in the slots of aa, ab, boom_mass, boom_gyro (others zero)."""
+        stack = np.array(self.constants.stack)
+        for name in ("ab", "boom_gyro"):
+            i = CONSTANT_NAMES.index(name)
+            stack[i] = stack[i] - stack[i].T
+        return stack
+
+    def matrices(
+        self, length: float, rate: float = 0.0, acceleration: float = 0.0
+    ) -> EquationMatrices:
+        """M_eq, G_eq, K_eq of MODEL.md §7 at boom length L, rate L̇ and acceleration L̈."""
+        c = self.components(length, rate, acceleration)
+        return EquationMatrices(
+            mass=c["M_M"] + c["M_B"],
+            gyroscopic=c["Mdot_M"] + c["Mdot_B"] + (c["G_M"] - c["G_M"].T) + (c["G_B"] - c["G_B"].T),
+            stiffness=c["Gdot_M"] + c["Gdot_B"] + (c["K_MU"] - c["K_MT"]) + (c["K_BU"] - c["K_BT"]),
+        )
+
+    def components(
+        self, length: float, rate: float = 0.0, acceleration: float = 0.0
+    ) -> dict[str, np.ndarray]:
+        """Every component matrix of MODEL.md §5, lifted to the system (for export).
+
+        Keys: M_M, M_B, G_M, G_B, K_MT, K_MU, K_BT, K_BU (= K_BU_preload + K_BU_bending),
+        K_BU_preload, K_BU_bending, Mdot_M, Mdot_B, Gdot_M, Gdot_B.
+        """
+        _check_length(length)
+        p = self.params
+        U = self.constants
+        rho, mu = p.boom_linear_density, p.membrane_areal_density
+        L, Ld, Ldd = float(length), float(rate), float(acceleration)
+        L0 = p.reference_length(L)
+        pre = p.tip_prestress * p.boom_cross_section_area / L0 if p.boom_preload else 0.0
+        out = {
+            "M_M": mu * L * L * U["aa"],
+            "M_B": rho * L * U["boom_mass"],
+            "G_M": mu * L * Ld * U["ab"],
+            "G_B": rho * Ld * U["boom_gyro"],
+            "K_MT": mu * Ld * Ld * U["bb"],
+            "K_MU": p.tip_prestress * p.membrane_thickness * L / L0 * U["tension"],
+            "K_BT": rho * Ld * Ld / L * U["boom_transport"],
+            "K_BU_preload": -pre * U["boom_preload"],
+            "K_BU_bending": p.boom_bending_stiffness / L**3 * U["boom_bending"],
+            "Mdot_M": 2 * mu * L * Ld * U["aa"],
+            "Mdot_B": rho * Ld * U["boom_mass"],
+            "Gdot_M": mu * (Ld * Ld + L * Ldd) * U["ab"],
+            "Gdot_B": rho * Ldd * U["boom_gyro"],
+        }
+        out["K_BU"] = out["K_BU_preload"] + out["K_BU_bending"]
+        return out
+
+    # -- observation operators ------------------------------------------------------------
+    def tip_operator(self) -> np.ndarray:
+        """(n_booms, n̄) matrix giving each boom's tip deflection u(L) = pᵀΨ(1) [m]."""
+        psi_tip = cantilever_modes(self.boom_modes, np.array([1.0]), derivatives=0)[0][:, 0]
+        out = np.zeros((len(self.layout.booms), self.size))
+        for i, boom in enumerate(self.layout.booms):
+            out[i, self.dofs.boom_slice(boom)] = psi_tip
+        return out
+
+    def membrane_point_operator(self, x_hat: float, y_hat: float) -> np.ndarray:
+        """(n_quadrants, n̄) matrix giving w at the hat point (x̂, ŷ) of every quadrant."""
+        psi_x = cantilever_modes(self.boom_modes, np.array([x_hat]), derivatives=0)[0][:, 0]
+        psi_y = cantilever_modes(self.boom_modes, np.array([y_hat]), derivatives=0)[0][:, 0]
+        phi = self.constants.integrals.membrane_basis.evaluate(
+            np.array([x_hat]), np.array([y_hat])
+        )[0][:, 0]
+        local = np.concatenate([psi_x, psi_y, phi])
+        out = np.zeros((len(self.layout.quadrants), self.size))
+        for i in range(len(self.layout.quadrants)):
+            out[i, self.dofs.quadrant_dofs(i)] = local
+        return out
+
+    def free_edge_midpoint_operator(self) -> np.ndarray:
+        """w at the middle of each quadrant's free edge, (x̂, ŷ) = (½, ½)."""
+        return self.membrane_point_operator(0.5, 0.5)

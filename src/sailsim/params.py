@@ -1,0 +1,53 @@
+"""Physical parameters of the sail (MODEL.md §2), SI units throughout."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+
+
+@dataclass(frozen=True)
+class SailParameters:
+    """Material and loading constants of a sail.
+
+    Attributes
+    ----------
+    boom_linear_density : ρ, boom mass per unit length [kg/m]
+    boom_bending_stiffness : EI [N m²]
+    boom_cross_section_area : A [m²]; enters only through the preload σ̄A
+    membrane_areal_density : μ, membrane mass per unit area [kg/m²]
+    membrane_thickness : h [m]
+    tip_prestress : σ̄, membrane prestress at the boom tips [Pa]
+    prestress_reference_length : L0 [m] the prestress profile σ̄ (x + y)/L0 is referred to;
+        ``None`` means "the current length" (L0 = L, the frozen-analysis convention)
+    boom_preload : whether the booms carry the membranes' compressive reaction
+    """
+
+    boom_linear_density: float = 2.32e-2
+    boom_bending_stiffness: float = 4.62e3
+    boom_cross_section_area: float = 3.22e-5
+    membrane_areal_density: float = 1.39e-2
+    membrane_thickness: float = 1e-5
+    tip_prestress: float = 1e5
+    prestress_reference_length: float | None = None
+    boom_preload: bool = True
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "boom_preload" or (f.name == "prestress_reference_length" and value is None):
+                continue
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"{f.name} must be a finite number, got {value!r}")
+            if f.name == "tip_prestress":
+                if value < 0:
+                    raise ValueError(f"tip_prestress must be >= 0, got {value}")
+            elif value <= 0:
+                raise ValueError(f"{f.name} must be > 0, got {value}")
+
+    def replace(self, **changes) -> SailParameters:
+        return replace(self, **changes)
+
+    def reference_length(self, length: float) -> float:
+        """L0 for a configuration at boom length ``length``."""
+        return length if self.prestress_reference_length is None else self.prestress_reference_length

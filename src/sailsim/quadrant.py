@@ -1,0 +1,123 @@
+"""The constant quadrant and boom integrals of MODEL.md §5 (Appendix A of the paper).
+
+Every matrix of the model is one of these integrals times a scalar prefactor in L, L̇, L̈
+and the material constants; the integrals are computed once per basis. On the hat triangle,
+with ñ = 2 n_B + n_M,
+
+    A = [Ψ(x̂); Ψ(ŷ); Φ]     C = ∂A/∂x̂ = [Ψ'(x̂); 0; Φ_x̂]     D = ∂A/∂ŷ = [0; Ψ'(ŷ); Φ_ŷ]
+    B = (v̂_x − x̂) C + (v̂_y − ŷ) D,   v̂_x = x̂/(x̂ + ŷ), v̂_y = ŷ/(x̂ + ŷ)
+
+membrane:  aa = ∫AAᵀ, ab = ∫ABᵀ, bb = ∫BBᵀ, tension = ∫(x̂ + ŷ)(C − D)(C − D)ᵀ
+boom:      mass = ∫ΨΨᵀ, gyro = ∫(1 − s)ΨΨ'ᵀ, transport = ∫(1 − s)²Ψ'Ψ'ᵀ,
+           preload = ∫sΨ'Ψ'ᵀ, bending = ∫Ψ''Ψ''ᵀ
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .basis import MembraneBasis, MembraneBasisKind, cantilever_modes, cantilever_roots
+from .quadrature import collapsed_triangle_rule, default_order, gauss_interval
+
+
+@dataclass(frozen=True)
+class BoomIntegrals:
+    """n_B × n_B boom integrals on s ∈ (0, 1)."""
+
+    mass: np.ndarray
+    gyro: np.ndarray
+    transport: np.ndarray
+    preload: np.ndarray
+    bending: np.ndarray
+
+
+@dataclass(frozen=True)
+class MembraneIntegrals:
+    """ñ × ñ quadrant integrals on the hat triangle, ñ = 2 n_B + n_M (local block order:
+    first boom, second boom, membrane)."""
+
+    aa: np.ndarray
+    ab: np.ndarray
+    bb: np.ndarray
+    tension: np.ndarray
+
+
+@dataclass(frozen=True)
+class QuadrantIntegrals:
+    boom_modes: int
+    membrane_basis: MembraneBasis
+    boom: BoomIntegrals
+    membrane: MembraneIntegrals
+    quadrature_order: int
+    quadrature_points: int
+
+    @property
+    def membrane_modes(self) -> int:
+        return self.membrane_basis.count
+
+
+def _weighted_gram(left: np.ndarray, right: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    return (left * weights) @ right.T
+
+
+def boom_integrals(boom_modes: int, order: int) -> BoomIntegrals:
+    s, w = gauss_interval(order)
+    psi, dpsi, ddpsi = cantilever_modes(boom_modes, s, derivatives=2)
+    return BoomIntegrals(
+        mass=_weighted_gram(psi, psi, w),
+        gyro=_weighted_gram(psi, dpsi, w * (1.0 - s)),
+        transport=_weighted_gram(dpsi, dpsi, w * (1.0 - s) ** 2),
+        preload=_weighted_gram(dpsi, dpsi, w * s),
+        bending=_weighted_gram(ddpsi, ddpsi, w),
+    )
+
+
+def membrane_integrals(boom_modes: int, basis: MembraneBasis, order: int) -> MembraneIntegrals:
+    rule = collapsed_triangle_rule(order)
+    x, y, w = rule.x, rule.y, rule.weights
+    nb, nm = boom_modes, basis.count
+    psi_x, dpsi_x = cantilever_modes(nb, x, derivatives=1)
+    psi_y, dpsi_y = cantilever_modes(nb, y, derivatives=1)
+    phi, phi_x, phi_y = basis.evaluate(x, y)
+    zeros = np.zeros((nb, x.size))
+    a = np.vstack([psi_x, psi_y, phi])
+    c = np.vstack([dpsi_x, zeros, phi_x])
+    d = np.vstack([zeros, dpsi_y, phi_y])
+    r = x + y
+    vx_rel = x / r - x  # v̂_x − x̂  (= (1 − t)(1 − r) on the collapsed square)
+    vy_rel = y / r - y
+    b = vx_rel * c + vy_rel * d
+    cd = c - d
+    return MembraneIntegrals(
+        aa=_weighted_gram(a, a, w),
+        ab=_weighted_gram(a, b, w),
+        bb=_weighted_gram(b, b, w),
+        tension=_weighted_gram(cd, cd, w * r),
+    )
+
+
+def quadrant_integrals(
+    boom_modes: int,
+    membrane_modes: int,
+    membrane_basis: MembraneBasisKind = "square-sine",
+    quadrature_order: int | None = None,
+) -> QuadrantIntegrals:
+    """All constant integrals for a basis; the order defaults to :func:`default_order`."""
+    if boom_modes < 1:
+        raise ValueError(f"boom_modes must be >= 1, got {boom_modes}")
+    basis = MembraneBasis(membrane_modes, membrane_basis)
+    if quadrature_order is None:
+        beta_max = float(cantilever_roots(boom_modes)[-1])
+        quadrature_order = default_order(max(beta_max, basis.max_wavenumber))
+    if quadrature_order < 2:
+        raise ValueError(f"quadrature_order must be >= 2, got {quadrature_order}")
+    return QuadrantIntegrals(
+        boom_modes=boom_modes,
+        membrane_basis=basis,
+        boom=boom_integrals(boom_modes, quadrature_order),
+        membrane=membrane_integrals(boom_modes, basis, quadrature_order),
+        quadrature_order=quadrature_order,
+        quadrature_points=quadrature_order**2,
+    )
