@@ -19,7 +19,7 @@ is a product of bounded factors for every s ∈ [0, 1].
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from typing import Literal
 
 import numpy as np
@@ -28,7 +28,7 @@ from scipy.optimize import brentq
 MembraneBasisKind = Literal["square-sine", "clamped-triangle"]
 
 
-@lru_cache(maxsize=None)
+@cache
 def _cantilever_roots_cached(count: int) -> tuple[float, ...]:
     # 1 + cos β cosh β = 0  <=>  cos β + 1/cosh β = 0; exactly one root in ((i-1)π, iπ).
     def f(beta: float) -> float:

@@ -116,7 +116,9 @@ class DofMap:
         """``p_a[1]`` … ``q_da[n_M]``, 1-based like the paper."""
         out = [f"p_{b}[{j + 1}]" for b in self.layout.booms for j in range(self.boom_modes)]
         out += [
-            f"q_{q.name}[{j + 1}]" for q in self.layout.quadrants for j in range(self.membrane_modes)
+            f"q_{q.name}[{j + 1}]"
+            for q in self.layout.quadrants
+            for j in range(self.membrane_modes)
         ]
         return out
 

@@ -77,9 +77,7 @@ def solve_symmetric_pencil(
     return omega2, shapes, int((~keep).sum()), cond
 
 
-def modes(
-    model: SailModel, length: float, count: int = 6, mass_rtol: float = 1e-11
-) -> ModalResult:
+def modes(model: SailModel, length: float, count: int = 6, mass_rtol: float = 1e-11) -> ModalResult:
     """The first ``count`` natural frequencies and mass-normalised mode shapes at fixed
     boom length ``length`` [m] (L̇ = L̈ = 0; L0 = L unless the model fixes it).
 

@@ -179,7 +179,10 @@ class SailModel:
         c = self.components(length, rate, acceleration)
         return EquationMatrices(
             mass=c["M_M"] + c["M_B"],
-            gyroscopic=c["Mdot_M"] + c["Mdot_B"] + (c["G_M"] - c["G_M"].T) + (c["G_B"] - c["G_B"].T),
+            gyroscopic=c["Mdot_M"]
+            + c["Mdot_B"]
+            + (c["G_M"] - c["G_M"].T)
+            + (c["G_B"] - c["G_B"].T),
             stiffness=c["Gdot_M"] + c["Gdot_B"] + (c["K_MU"] - c["K_MT"]) + (c["K_BU"] - c["K_BT"]),
         )
 

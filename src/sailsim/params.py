@@ -35,7 +35,9 @@ class SailParameters:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == "boom_preload" or (f.name == "prestress_reference_length" and value is None):
+            if f.name == "boom_preload" or (
+                f.name == "prestress_reference_length" and value is None
+            ):
                 continue
             if not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"{f.name} must be a finite number, got {value!r}")
@@ -50,4 +52,6 @@ class SailParameters:
 
     def reference_length(self, length: float) -> float:
         """L0 for a configuration at boom length ``length``."""
-        return length if self.prestress_reference_length is None else self.prestress_reference_length
+        return (
+            length if self.prestress_reference_length is None else self.prestress_reference_length
+        )

@@ -1,0 +1,103 @@
+"""The typer application and what every command shares: config resolution, one-line errors,
+atomic output files. Commands live in sibling modules and register themselves on ``app``."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import typer
+
+app = typer.Typer(
+    name="sailsim",
+    help="Deployment dynamics of solar sails: modes, deployment simulation, stability.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+config_app = typer.Typer(help="Show and check configuration files.", no_args_is_help=True)
+app.add_typer(config_app, name="config")
+
+
+def echo_json(obj: Any) -> None:
+    typer.echo(json.dumps(obj, indent=2, allow_nan=False))
+
+
+@contextmanager
+def atomic_path(target: str | Path) -> Iterator[Path]:
+    """Yield a temporary path next to ``target``; rename it onto ``target`` on success, delete
+    it on failure, so that ``target`` is never left half-written."""
+    target = Path(target)
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        from ..errors import SailsimError
+
+        raise SailsimError(f"output directory {str(parent)!r} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        yield tmp_path
+        os.replace(tmp_path, target)
+    finally:
+        if tmp_path.exists():
+            tmp_path.unlink()
+
+
+def save_figure(fig, path: str | Path, **kwargs) -> None:
+    """Save a matplotlib figure atomically (format from the target's suffix)."""
+    import matplotlib.pyplot as plt
+
+    fmt = Path(path).suffix.lstrip(".") or "png"
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=fmt, **kwargs)
+    plt.close(fig)
+
+
+def _usage_message(exc) -> str:
+    """Click's message, with the offending value added for a bad option value."""
+    message = exc.format_message()
+    param = getattr(exc, "param", None)
+    if param is not None and getattr(param, "opts", None):
+        argv = sys.argv[1:]
+        for i, token in enumerate(argv):
+            for opt in param.opts:
+                if token == opt and i + 1 < len(argv):
+                    return f"{opt} = {argv[i + 1]!r}: {message.split(': ', 1)[-1]}"
+                if token.startswith(opt + "="):
+                    return f"{opt} = {token.split('=', 1)[1]!r}: {message.split(': ', 1)[-1]}"
+    return message
+
+
+def run_cli(entry: Callable[[], Any]) -> None:
+    """Run a typer app, turning user errors into one line on stderr and exit status 2."""
+    from ..errors import SailsimError
+
+    # typer >= 0.20 vendors click; find its ClickException whichever click it uses.
+    click_exception = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+    try:
+        entry()
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except typer.Abort:
+        typer.echo("error: aborted", err=True)
+        sys.exit(130)
+    except click_exception as exc:  # usage errors: bad option values
+        if type(exc).__name__ == "NoArgsIsHelpError" and getattr(exc, "ctx", None) is not None:
+            typer.echo(exc.ctx.get_help())
+            sys.exit(0)
+        typer.echo(f"error: {_usage_message(exc)}", err=True)
+        sys.exit(exc.exit_code)
+    except (SailsimError, FileNotFoundError, IsADirectoryError, PermissionError) as exc:
+        typer.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        typer.echo("error: interrupted", err=True)
+        sys.exit(130)

@@ -1,0 +1,78 @@
+"""``sailsim modes``: natural frequencies and mode shapes at a fixed boom length."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .. import config as cfg
+from ..errors import SailsimError
+from ..modal import ModalError, modes
+from .app import app, echo_json, save_figure
+
+
+@app.command("modes")
+def modes_command(
+    config_file: Path | None = typer.Argument(None, help="TOML configuration file"),
+    preset: str | None = typer.Option(None, help=f"built-in preset: {', '.join(cfg.PRESETS)}"),
+    length: float | None = typer.Option(None, help="boom length L [m]"),
+    prestress: float | None = typer.Option(None, help="tip prestress σ̄ [Pa]"),
+    boom_modes: int | None = typer.Option(None, help="boom modes n_B"),
+    membrane_modes: int | None = typer.Option(None, help="membrane modes n_M (k² for square-sine)"),
+    no_boom_preload: bool = typer.Option(False, "--no-boom-preload", help="neglect boom preload"),
+    count: int | None = typer.Option(None, help="number of modes to print"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+    plot: Path | None = typer.Option(None, help="draw the first six mode shapes to FILE.png"),
+) -> None:
+    """Natural frequencies of the constant-length sail (default preset: paper-validation)."""
+    conf = cfg.resolve(
+        config_file,
+        preset,
+        {
+            "modes.length_m": length,
+            "membrane.tip_prestress_pa": prestress,
+            "model.boom_modes": boom_modes,
+            "model.membrane_modes": membrane_modes,
+            "model.boom_preload": False if no_boom_preload else None,
+            "modes.count": count,
+        },
+    )
+    model = conf.build_model()
+    try:
+        result = modes(model, conf.modes.length_m, max(conf.modes.count, 6 if plot else 1))
+    except (ModalError, ValueError) as exc:
+        raise SailsimError(str(exc)) from None
+    n = conf.modes.count
+    omega = result.angular_frequencies[:n]
+    if plot is not None:
+        from ..plotting.modes import plot_mode_shapes
+
+        save_figure(plot_mode_shapes(model, result, 6), plot)
+    if as_json:
+        echo_json(
+            {
+                "length_m": result.length,
+                "frequencies_rad_s": omega.tolist(),
+                "frequencies_hz": (omega / (2 * 3.141592653589793)).tolist(),
+                "boom_modes": model.boom_modes,
+                "membrane_modes": model.membrane_modes,
+            }
+        )
+        return
+    typer.echo(
+        f"{conf.name}: L = {result.length:.4f} m, σ̄ = {conf.membrane.tip_prestress_pa:g} Pa, "
+        f"n_B = {model.boom_modes}, n_M = {model.membrane_modes} ({model.membrane_basis}), "
+        f"boom preload {'on' if model.params.boom_preload else 'off'}"
+    )
+    typer.echo(f"{'mode':>4}  {'ω [rad/s]':>12}  {'f [Hz]':>12}  {'period [s]':>11}")
+    for i, w in enumerate(omega, 1):
+        period = f"{2 * 3.141592653589793 / w:11.3f}" if w > 0 else f"{'inf':>11}"
+        typer.echo(f"{i:>4}  {w:12.6f}  {w / (2 * 3.141592653589793):12.6f}  {period}")
+    if result.discarded_directions:
+        typer.echo(
+            f"note: {result.discarded_directions} near-null directions of the mass matrix "
+            f"discarded (condition number {result.mass_condition:.1e})"
+        )
+    if plot is not None:
+        typer.echo(f"mode shapes written to {plot}")

@@ -1,0 +1,9 @@
+"""Errors that speak to the user: one line, naming the field and the value."""
+
+
+class SailsimError(Exception):
+    """An error caused by the user's input; the CLI prints it as one line and exits 2."""
+
+
+class ConfigError(SailsimError, ValueError):
+    pass

@@ -1,0 +1,57 @@
+"""The out-of-plane deflection field w(X, Y) on the whole sail, for plots (MODEL.md §1, §4).
+
+Global frame: boom ``b`` of a layout points along its direction angle; quadrant (first,
+second) spans the sector between its two booms with local x along the first and y along
+the second boom. At a point of the quadrant, w = p_firstᵀΨ(x̂) + p_secondᵀΨ(ŷ) + qᵀΦ(x̂, ŷ).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .basis import cantilever_modes
+from .model import SailModel
+
+
+@dataclass(frozen=True)
+class DeflectionField:
+    x: np.ndarray  # (n,) global X [m]
+    y: np.ndarray  # (n,) global Y [m]
+    w: np.ndarray  # (n, n) deflection [m], NaN outside the membrane; indexed [iy, ix]
+    booms: dict[str, tuple[np.ndarray, np.ndarray]]  # boom -> (arc-length points along, w)
+    length: float
+
+
+def deflection_field(
+    model: SailModel, qbar: np.ndarray, length: float, resolution: int = 121
+) -> DeflectionField:
+    """Evaluate w for the system vector ``qbar`` (a mode shape or a state) at boom length
+    ``length`` on a ``resolution`` × ``resolution`` grid covering the sail."""
+    qbar = np.asarray(qbar, dtype=float)
+    if qbar.shape != (model.size,):
+        raise ValueError(f"qbar must have {model.size} entries, got shape {qbar.shape}")
+    layout, dofs = model.layout, model.dofs
+    grid = np.linspace(-length, length, resolution)
+    X, Y = np.meshgrid(grid, grid)  # [iy, ix]
+    W = np.full(X.shape, np.nan)
+    basis = model.constants.integrals.membrane_basis
+    nb = model.boom_modes
+    for i, quad in enumerate(layout.quadrants):
+        e1, e2 = layout.boom_direction(quad.first_boom), layout.boom_direction(quad.second_boom)
+        # solve [e1 e2] (x, y) = (X, Y)
+        inv = np.linalg.inv(np.column_stack([e1, e2]))
+        lx = (inv[0, 0] * X + inv[0, 1] * Y) / length
+        ly = (inv[1, 0] * X + inv[1, 1] * Y) / length
+        inside = (lx >= 0) & (ly >= 0) & (lx + ly <= 1.0 + 1e-12) & np.isnan(W)
+        xs, ys = lx[inside], ly[inside]
+        local = qbar[dofs.quadrant_dofs(i)]
+        psi_x = cantilever_modes(nb, xs, derivatives=0)[0]
+        psi_y = cantilever_modes(nb, ys, derivatives=0)[0]
+        phi = basis.evaluate(xs, ys)[0]
+        W[inside] = local[:nb] @ psi_x + local[nb : 2 * nb] @ psi_y + local[2 * nb :] @ phi
+    s = np.linspace(0.0, 1.0, 60)
+    psi = cantilever_modes(nb, s, derivatives=0)[0]
+    booms = {b: (s * length, qbar[dofs.boom_slice(b)] @ psi) for b in layout.booms}
+    return DeflectionField(x=grid, y=grid, w=W, booms=booms, length=float(length))

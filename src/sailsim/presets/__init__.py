@@ -1,0 +1,1 @@
+"""Presets for the paper's cases, shipped as package data (one TOML file each)."""
