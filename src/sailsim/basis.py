@@ -82,7 +82,8 @@ def _square_sine_indices(count: int) -> np.ndarray:
     k = int(round(np.sqrt(count)))
     if k * k != count:
         raise ValueError(
-            f"membrane_modes = {count} is not a perfect square; the square-sine basis needs k² modes"
+            f"membrane_modes = {count} is not a perfect square; "
+            "the square-sine basis needs k² modes"
         )
     return np.array([(m, n) for m in range(1, k + 1) for n in range(1, k + 1)], dtype=int)
 
@@ -119,7 +120,7 @@ class MembraneBasis:
             raise ValueError(f"membrane_modes must be >= 1, got {self.count}")
         if self.kind not in ("square-sine", "clamped-triangle"):
             raise ValueError(f"unknown membrane basis {self.kind!r}")
-        self.indices  # validate eagerly
+        _ = self.indices  # validate eagerly
 
     @property
     def indices(self) -> np.ndarray:

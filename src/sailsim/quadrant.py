@@ -77,7 +77,7 @@ def boom_integrals(boom_modes: int, order: int) -> BoomIntegrals:
 def membrane_integrals(boom_modes: int, basis: MembraneBasis, order: int) -> MembraneIntegrals:
     rule = collapsed_triangle_rule(order)
     x, y, w = rule.x, rule.y, rule.weights
-    nb, nm = boom_modes, basis.count
+    nb = boom_modes
     psi_x, dpsi_x = cantilever_modes(nb, x, derivatives=1)
     psi_y, dpsi_y = cantilever_modes(nb, y, derivatives=1)
     phi, phi_x, phi_y = basis.evaluate(x, y)
