@@ -59,7 +59,10 @@ class QuadrantIntegrals:
 
 
 def _weighted_gram(left: np.ndarray, right: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    return (left * weights) @ right.T
+    out = (left * weights) @ right.T
+    if left is right:  # symmetric by definition: remove the round-off asymmetry
+        out = 0.5 * (out + out.T)
+    return out
 
 
 def boom_integrals(boom_modes: int, order: int) -> BoomIntegrals:

@@ -1,0 +1,3 @@
+from sailsim.cli import main
+
+main()

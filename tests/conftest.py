@@ -1,0 +1,39 @@
+import os
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="session")
+def tab2():
+    with open(DATA / "tab2_frequencies.toml", "rb") as f:
+        return tomllib.load(f)
+
+
+class CliResult:
+    def __init__(self, code, out, err):
+        self.exit_code, self.stdout, self.stderr = code, out, err
+
+
+@pytest.fixture
+def cli(capsys, monkeypatch):
+    """Run ``sailsim ARGS`` in-process through the real entry point (``sailsim.cli:main``)."""
+    from sailsim.cli import main
+
+    def run(*args):
+        monkeypatch.setattr(sys, "argv", ["sailsim", *map(str, args)])
+        code = 0
+        try:
+            main()
+        except SystemExit as exc:
+            code = exc.code if isinstance(exc.code, int) else 1
+        captured = capsys.readouterr()
+        return CliResult(code, captured.out, captured.err)
+
+    return run
