@@ -22,7 +22,9 @@ def test_roots_solve_frequency_equation_up_to_twelve():
     assert np.all((beta > np.pi * np.arange(12)) & (beta < np.pi * np.arange(1, 13)))
     # asymptote (2i − 1)π/2, approached like e^{−β} (difference < 1e-10 once β > 24)
     large = beta > 24
-    np.testing.assert_allclose(beta[large], (2 * np.arange(1, 13)[large] - 1) * np.pi / 2, atol=1e-10)
+    np.testing.assert_allclose(
+        beta[large], (2 * np.arange(1, 13)[large] - 1) * np.pi / 2, atol=1e-10
+    )
 
 
 def test_orthonormal_up_to_twelve_modes():

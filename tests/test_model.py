@@ -109,8 +109,10 @@ def test_single_quadrant_equals_full_sail_quadrant_ab(model):
     full_c = model.components(12.0, 0.4, 0.01)
     one_c = single.components(12.0, 0.4, 0.01)
     fd = model.dofs
-    idx = np.concatenate([np.arange(fd.boom_slice(b).start, fd.boom_slice(b).stop) for b in "ab"]
-                         + [np.arange(fd.quadrant_slice(0).start, fd.quadrant_slice(0).stop)])
+    idx = np.concatenate(
+        [np.arange(fd.boom_slice(b).start, fd.boom_slice(b).stop) for b in "ab"]
+        + [np.arange(fd.quadrant_slice(0).start, fd.quadrant_slice(0).stop)]
+    )
     mem = slice(8, 24)  # q_ab in the single-quadrant system
     for name in ("M_M", "G_M", "K_MT", "K_MU"):
         sub = full_c[name][np.ix_(idx, idx)]

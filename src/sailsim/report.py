@@ -1,0 +1,348 @@
+"""``sailsim reproduce``: every table and figure of the paper regenerated into one report.
+
+The report is built in a temporary directory next to the target and swapped in by rename at
+the end, so an interrupted run leaves a previous report intact. Layout of the output::
+
+    DIR/index.html          self-contained page (relative links only)
+    DIR/figures/*.png|pdf   every figure, PNG for the page and PDF for papers
+    DIR/results/*.nc        labelled results (xarray, h5netcdf)
+    DIR/tables/*.csv        every table
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .config import load_preset
+
+
+@dataclass
+class Section:
+    title: str
+    anchor: str
+    blocks: list[str] = field(default_factory=list)
+
+
+@dataclass
+class ReportBuilder:
+    """Collects figures, tables and prose into the page while the stages run."""
+
+    root: Path
+    quick: bool
+    sections: list[Section] = field(default_factory=list)
+    timings: list[tuple[str, float]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        for sub in ("figures", "results", "tables"):
+            (self.root / sub).mkdir(parents=True, exist_ok=True)
+
+    # -- content ---------------------------------------------------------------------------
+    def section(self, title: str, anchor: str) -> Section:
+        sec = Section(title, anchor)
+        self.sections.append(sec)
+        return sec
+
+    def text(self, sec: Section, paragraph: str) -> None:
+        sec.blocks.append(f"<p>{paragraph}</p>")
+
+    def figure(self, sec: Section, fig, name: str, caption: str, pdf: bool = True) -> None:
+        import matplotlib.pyplot as plt
+
+        png = self.root / "figures" / f"{name}.png"
+        fig.savefig(png, format="png")
+        links = f'<a href="figures/{name}.png">PNG</a>'
+        if pdf:
+            fig.savefig(self.root / "figures" / f"{name}.pdf", format="pdf")
+            links += f' · <a href="figures/{name}.pdf">PDF</a>'
+        plt.close(fig)
+        sec.blocks.append(
+            f'<figure id="fig-{name}"><img src="figures/{name}.png" alt="{html.escape(name)}">'
+            f"<figcaption>{caption} <span class=links>[{links}]</span></figcaption></figure>"
+        )
+
+    def image(self, sec: Section, relpath: str, caption: str) -> None:
+        sec.blocks.append(
+            f'<figure><img src="{relpath}" alt="{html.escape(relpath)}">'
+            f'<figcaption>{caption} <span class=links>[<a href="{relpath}">file</a>]</span>'
+            "</figcaption></figure>"
+        )
+
+    def table(
+        self,
+        sec: Section,
+        name: str,
+        header: Sequence[str],
+        rows: Iterable[Sequence[Any]],
+        caption: str,
+        fmt: Callable[[Any], str] | None = None,
+    ) -> list[list[Any]]:
+        rows = [list(r) for r in rows]
+        path = self.root / "tables" / f"{name}.csv"
+        with open(path, "w", newline="", encoding="utf-8") as f:
+            writer = csv.writer(f)
+            writer.writerow(header)
+            writer.writerows(rows)
+        fmt = fmt or _fmt
+        head = "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
+        body = "".join(
+            "<tr>" + "".join(f"<td>{html.escape(fmt(v))}</td>" for v in r) + "</tr>" for r in rows
+        )
+        sec.blocks.append(
+            f'<figure class=table id="tab-{name}"><figcaption>{caption} '
+            f'<span class=links>[<a href="tables/{name}.csv">CSV</a>]</span></figcaption>'
+            f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></figure>"
+        )
+        return rows
+
+    def result_path(self, name: str) -> Path:
+        return self.root / "results" / f"{name}.nc"
+
+    # -- page ------------------------------------------------------------------------------
+    def write_page(self, total_seconds: float) -> Path:
+        nav = " · ".join(f'<a href="#{s.anchor}">{html.escape(s.title)}</a>' for s in self.sections)
+        body = "\n".join(
+            f'<section id="{s.anchor}"><h2>{html.escape(s.title)}</h2>\n' + "\n".join(s.blocks)
+            + "</section>"
+            for s in self.sections
+        )  # fmt: skip
+        timing_rows = "".join(
+            f"<tr><td>{html.escape(n)}</td><td>{t:.1f}</td></tr>" for n, t in self.timings
+        )
+        mode = (
+            "<p class=quick><strong>Quick mode</strong>: coarser time step and sweep grids than "
+            "the paper (for CI); numbers differ slightly from the full run.</p>"
+            if self.quick
+            else "<p>Full mode: the paper's settings (Δt = 1e-4 s, n_B = 4, n_M = 16, the paper's "
+            "sweep ranges).</p>"
+        )
+        page = _PAGE.format(
+            version=html.escape(__version__),
+            nav=nav,
+            body=body,
+            mode=mode,
+            timings=timing_rows,
+            total=f"{total_seconds:.1f}",
+            date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        )
+        path = self.root / "index.html"
+        path.write_text(page, encoding="utf-8")
+        return path
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float | np.floating):
+        if not np.isfinite(value):
+            return "—"
+        return f"{value:.5g}"
+    if value is None:
+        return "—"
+    return str(value)
+
+
+_PAGE = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>sailsim reproduction report</title>
+<style>
+body {{ font-family: Georgia, 'Times New Roman', serif; max-width: 62rem; margin: 2rem auto;
+       padding: 0 1rem; color: #222; line-height: 1.45; }}
+h1, h2 {{ font-family: Helvetica, Arial, sans-serif; }}
+h2 {{ border-bottom: 1px solid #ccc; padding-bottom: .2rem; margin-top: 2.5rem; }}
+nav {{ font-family: Helvetica, Arial, sans-serif; font-size: .9rem; }}
+figure {{ margin: 1.5rem 0; }}
+figure img {{ max-width: 100%; border: 1px solid #eee; }}
+figcaption {{ font-size: .9rem; color: #444; margin-top: .3rem; }}
+table {{ border-collapse: collapse; font-family: Helvetica, Arial, sans-serif; font-size: .85rem;
+         margin-top: .4rem; }}
+th, td {{ border: 1px solid #bbb; padding: .2rem .5rem; text-align: right; }}
+th {{ background: #f3f3f3; }}
+td:first-child, th:first-child {{ text-align: left; }}
+.links {{ font-family: Helvetica, Arial, sans-serif; font-size: .8rem; }}
+.quick {{ background: #fff4d6; padding: .5rem; border-left: 4px solid #e0a800; }}
+code {{ font-size: .9em; }}
+</style></head>
+<body>
+<h1>sailsim reproduction of “Solar Sail Deployment Dynamics”</h1>
+<p>Vatankhahghadim &amp; Damaren's quasi-modal model of a square solar sail (four axially
+deploying booms, four triangular membrane quadrants), regenerated by sailsim {version} on
+{date}. Every figure and table states which part of the paper it reproduces and how it
+differs.</p>
+{mode}
+<nav>{nav} · <a href="#timings">Run</a></nav>
+{body}
+<section id="timings"><h2>Run</h2>
+<p>sailsim version {version}; total wall time {total} s.</p>
+<table><thead><tr><th>stage</th><th>wall time [s]</th></tr></thead><tbody>{timings}</tbody>
+</table></section>
+</body></html>
+"""
+
+
+# -- stages -------------------------------------------------------------------------------
+
+
+def stage_model(rb: ReportBuilder) -> None:
+    """Model and parameters"""
+    conf = load_preset("paper-validation")
+    sec = rb.section("Model and parameters", "model")
+    b, m, md = conf.boom, conf.membrane, conf.model
+    rb.table(
+        sec,
+        "parameters",
+        ["quantity", "symbol", "value", "unit"],
+        [
+            ["boom mass per length", "ρ", b.linear_density_kg_m, "kg/m"],
+            ["boom bending stiffness", "EI", b.bending_stiffness_n_m2, "N m²"],
+            ["boom cross-section area", "A", b.cross_section_area_m2, "m²"],
+            ["membrane areal density (light / heavy)", "μ", "0.0139 / 0.139", "kg/m²"],
+            ["membrane thickness", "h", m.thickness_m, "m"],
+            ["boom modes", "n_B", md.boom_modes, "–"],
+            ["membrane modes (square sine, k = 4)", "n_M", md.membrane_modes, "–"],
+        ],
+        "Sail parameters (M. Choi's thesis, as used in the paper, §9 of the model "
+        "specification). Prestress, lengths and rates are given with each case below.",
+        fmt=lambda v: f"{v:g}" if isinstance(v, float) else str(v),
+    )
+    rb.text(
+        sec,
+        "Booms: clamped-free Euler–Bernoulli modes ψ<sub>i</sub>(x/L) in a cancellation-free "
+        "form. Membranes: clamped square-membrane sine modes sin(mπx̂)sin(nπŷ) on each "
+        "triangle, integrated with a collapsed Gauss rule. Quadrant matrices are lifted to the "
+        "80-coordinate sail by the paper's Tab. 1; boom self-terms enter once per boom and the "
+        "compressive preload once per adjacent quadrant.",
+    )
+
+
+#: Tab. 2 of the paper (rad/s), as restated in the model specification §9.
+TAB2_FEM = [0.05180, 0.20848, 0.20848, 0.30520, 0.36781, 0.36781]
+TAB2_PAPER = [0.05328, 0.20954, 0.20954, 0.31002, 0.37091, 0.37091]
+
+
+def tab2_frequencies(membrane_modes: int = 16) -> np.ndarray:
+    """sailsim's first six frequencies for Tab. 2 (preset ``paper-validation``)."""
+    from .modal import modes
+
+    conf = load_preset("paper-validation")
+    model = (
+        conf.build_model()
+        if membrane_modes == 16
+        else conf.model_copy(
+            update={"model": conf.model.model_copy(update={"membrane_modes": membrane_modes})}
+        ).build_model()
+    )
+    return modes(model, conf.modes.length_m, 6).angular_frequencies
+
+
+def stage_modal(rb: ReportBuilder) -> None:
+    """Modal analysis (Tab. 2, Fig. 2)"""
+    from .modal import modes
+    from .plotting.modes import plot_mode_shapes
+
+    conf = load_preset("paper-validation")
+    sec = rb.section("Modal analysis: Tab. 2 and Fig. 2", "modal")
+    ours = tab2_frequencies()
+    fem, paper = np.array(TAB2_FEM), np.array(TAB2_PAPER)
+    cols = ["row"] + [f"ω{i} [rad/s]" for i in range(1, 7)]
+    rb.table(
+        sec,
+        "tab2",
+        cols,
+        [
+            ["FEM (Hassanpour & Damaren 2018)", *fem],
+            ["paper, quasi-modal", *paper],
+            ["sailsim, quasi-modal", *ours],
+            ["gap sailsim vs paper [%]", *(100 * (ours / paper - 1))],
+            ["gap sailsim vs FEM [%]", *(100 * (ours / fem - 1))],
+        ],
+        "Reproduces Tab. 2: fully deployed 100 m × 100 m sail (L = 50√2 m), σ̄ = 100 kPa, "
+        "L0 = L, boom preload neglected, n_B = 4, n_M = 16. sailsim lands a few per cent above "
+        "the paper's quasi-modal row (Rayleigh–Ritz upper bound) with the same degenerate pairs; "
+        "the model was not tuned toward the published numbers.",
+        fmt=lambda v: f"{v:.5f}" if isinstance(v, float | np.floating) and abs(v) < 1 else _fmt(v),
+    )
+    rows = []
+    for k in (4, 6, 8):
+        w = tab2_frequencies(k * k)
+        rows.append([f"k = {k} (n_M = {k * k})", *w, 100 * np.abs(w / fem - 1).max()])
+    rb.table(
+        sec,
+        "modal_convergence",
+        ["basis", *[f"ω{i}" for i in range(1, 7)], "max gap to FEM [%]"],
+        rows,
+        "Convergence of the quasi-modal model with the membrane basis size (not in the paper): "
+        "frequencies fall monotonically toward the FEM row as k grows. For k = 8 the mass "
+        "matrix is ill-conditioned (≈1e14) and sailsim solves in the well-determined subspace.",
+        fmt=lambda v: f"{v:.5f}" if isinstance(v, float | np.floating) and v < 1 else _fmt(v),
+    )
+    model = conf.build_model()
+    result = modes(model, conf.modes.length_m, 6)
+    rb.figure(
+        sec,
+        plot_mode_shapes(model, result, 6),
+        "fig2_mode_shapes",
+        "Reproduces Fig. 2: the first six mode shapes of the fully deployed sail, each scaled to "
+        "unit peak deflection, booms drawn in black (boom a along +x, b along +y). The paper "
+        "shows the FEM and quasi-modal shapes side by side; this page shows the quasi-modal "
+        "shapes only. Modes 2/3 and 5/6 are degenerate pairs, so any rotation within a pair is an "
+        "equally valid shape.",
+    )
+
+
+def build(out_dir: str | Path, quick: bool = False, scheduler: str | None = None,
+          progress: bool = True, stages: Sequence[Callable] | None = None) -> Path:  # fmt: skip
+    """Run every stage into a temporary directory, then replace ``out_dir`` atomically."""
+    out_dir = Path(out_dir)
+    parent = out_dir.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.building-", dir=parent))
+    t_start = time.perf_counter()
+    try:
+        rb = ReportBuilder(tmp, quick)
+        context = {"scheduler": scheduler, "progress": progress}
+        for stage in stages or STAGES:
+            name = stage.__doc__.strip().splitlines()[0] if stage.__doc__ else stage.__name__
+            if progress:
+                print(f"[reproduce] {name} …", flush=True)
+            t0 = time.perf_counter()
+            stage(rb, context) if _takes_context(stage) else stage(rb)
+            dt = time.perf_counter() - t0
+            rb.timings.append((name, dt))
+            if progress:
+                print(f"[reproduce] {name}: {dt:.1f} s", flush=True)
+        rb.write_page(time.perf_counter() - t_start)
+        _swap_into_place(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out_dir / "index.html"
+
+
+def _takes_context(stage: Callable) -> bool:
+    import inspect
+
+    return len(inspect.signature(stage).parameters) > 1
+
+
+def _swap_into_place(tmp: Path, out_dir: Path) -> None:
+    if out_dir.exists():
+        old = out_dir.with_name(f".{out_dir.name}.old-{os.getpid()}")
+        os.replace(out_dir, old)
+        os.replace(tmp, out_dir)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.replace(tmp, out_dir)
+
+
+STAGES: list[Callable] = [stage_model, stage_modal]
