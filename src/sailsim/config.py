@@ -175,9 +175,47 @@ class StabilityCaseConfig(_Section):
     rates_m_s: list[FiniteFloat] = Field(min_length=1)
 
 
+class CriticalSearchConfig(_Section):
+    """Where ``sailsim stability critical`` and ``boundary`` look for the critical prestress:
+    max Re λ on ``num`` points from ``from_pa`` to ``to_pa``, refined to ``tolerance_pa``."""
+
+    length_m: PositiveFloat = 100.0
+    from_pa: NonNegativeFloat = 10.0
+    to_pa: PositiveFloat = 1000.0
+    num: Annotated[int, Field(ge=2, strict=True)] = 100
+    tolerance_pa: PositiveFloat = 0.1
+
+    @model_validator(mode="after")
+    def _ordered(self) -> CriticalSearchConfig:
+        if self.to_pa <= self.from_pa:
+            raise ValueError(
+                f"stability.critical.to_pa = {self.to_pa} must exceed from_pa = {self.from_pa}"
+            )
+        return self
+
+
+class BoundaryRatesConfig(_Section):
+    """The rates of ``sailsim stability boundary`` (evenly spaced)."""
+
+    from_m_s: NonNegativeFloat = 0.05
+    to_m_s: PositiveFloat = 1.0
+    num: Annotated[int, Field(ge=2, strict=True)] = 20
+
+    @model_validator(mode="after")
+    def _ordered(self) -> BoundaryRatesConfig:
+        if self.to_m_s <= self.from_m_s:
+            raise ValueError(
+                f"stability.boundary.to_m_s = {self.to_m_s} must exceed from_m_s = "
+                f"{self.from_m_s}"
+            )
+        return self
+
+
 class StabilityConfig(_Section):
     lengths_m: list[PositiveFloat] = Field(default=[40.0, 60.0, 80.0, 100.0], min_length=1)
     prestress: PrestressRangeConfig = Field(default_factory=PrestressRangeConfig)
+    critical: CriticalSearchConfig = Field(default_factory=CriticalSearchConfig)
+    boundary: BoundaryRatesConfig = Field(default_factory=BoundaryRatesConfig)
     cases: list[StabilityCaseConfig] = Field(
         default_factory=lambda: [
             StabilityCaseConfig(name="light", membrane_density_kg_m2=1.39e-2,

@@ -1,0 +1,613 @@
+"""Frozen-eigenvalue stability analysis (MODEL.md §8.3, the paper's §9 and Figs. 5–6).
+
+The *frozen* (kinetic) approach fixes the boom length L, takes a constant rate L̇ (L̈ = 0)
+and refers the prestress to the current length (L0 = L, so σ̄ is the actual tip prestress).
+The equations M q̈ + G q̇ + K q = 0 of MODEL.md §7 then have constant coefficients and
+solutions q = q̂ e^{λt} with
+
+    det(λ² M + λ G + K) = 0,
+
+2n̄ eigenvalues λ. Re λ > 0 means growth. They come from one of two first-order forms on
+x = [q̇; q] (the paper's Eq. 9 misprints x):
+
+- the standard matrix  A = [[−M⁻¹G, −M⁻¹K], [I, 0]],  ẋ = A x  (the default: one LU of the
+  80 × 80 mass and one real 160 × 160 eigenvalue problem for the paper's model);
+- the pencil  E ẋ + F x = 0  with  E = [[M, 0], [0, M]],  F = [[G, K], [−M, 0]],  solved as
+  the generalized problem λ E x = −F x (QZ; slower, kept for cross-checking).
+
+Eigenvalues are sorted by descending real part (ties: descending imaginary part).
+
+Branches. Across a sweep, sorting alone scrambles branches where they cross. We track them
+the way the paper did with eigenshuffle, by eigenvector continuity: between neighbouring
+points the assignment maximising Σ |⟨vᵢ, vⱼ⟩| (``scipy.optimize.linear_sum_assignment``).
+The vectors compared are the right eigenvectors with their velocity half divided by |λ|,
+x̃ = [q̇/|λ|; q] = [(λ/|λ|) q̂; q̂], and the inner product is the mass-weighted one,
+⟨a, b⟩ = aᴴ diag(M, M) b, with unit-length vectors in that norm. Two reasons:
+
+- the generalized coordinates are far from orthonormal (the square sine modes are nearly
+  dependent on the triangle, MODEL.md §8.1), so in the Euclidean product different modes
+  overlap by 0.5–0.9; in the M-product undamped modes are exactly orthogonal (φᵢᵀMφⱼ = δᵢⱼ);
+- without the balancing the state of a low-frequency mode (|λ| ≪ 1 rad/s here) is almost
+  all q̂, which is nearly real, so a mode and its complex conjugate would look parallel;
+  balanced, their overlap is |cos arg λ| (≈ 0 for a lightly damped pair).
+
+A branch's overlap with itself at the next point stays ≈ 1. Exactly degenerate pairs (the
+full sail's symmetric pairs) have an arbitrary basis at every point; they are matched as a
+pair, and which twin is which does not change the eigenvalues. Where a conjugate pair meets
+on the real axis (an exceptional point, where the frequency vanishes) the two vectors
+coalesce and no continuity criterion can tell them apart.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+
+from .model import SailModel
+
+Form = Literal["standard", "pencil"]
+Vectors = Literal["right", "both"] | None
+
+#: An eigenvalue counts as growing when Re λ > GROWTH_RTOL · max|λ| (at L̇ = 0 the exact
+#: spectrum is purely imaginary and rounding leaves |Re λ| ~ 1e-16 · max|λ|).
+GROWTH_RTOL = 1e-9
+#: An eigenvalue counts as real (a divergence) when |Im λ| ≤ REAL_RTOL · max|λ|.
+REAL_RTOL = 1e-9
+
+
+# -- the frozen problem ------------------------------------------------------------------------
+
+
+def frozen_model(
+    model: SailModel, prestress: float | None = None, membrane_density: float | None = None
+) -> SailModel:
+    """``model`` with the frozen-analysis convention L0 = L and, if given, the tip prestress σ̄
+    [Pa] and membrane areal density μ [kg/m²] replaced."""
+    changes: dict = {"prestress_reference_length": None}
+    if prestress is not None:
+        changes["tip_prestress"] = float(prestress)
+    if membrane_density is not None:
+        changes["membrane_areal_density"] = float(membrane_density)
+    return model.with_parameters(**changes)
+
+
+def first_order_matrix(mass: np.ndarray, gyroscopic: np.ndarray, stiffness: np.ndarray):
+    """A = [[−M⁻¹G, −M⁻¹K], [I, 0]] (MODEL.md §8.3) acting on x = [q̇; q]."""
+    n = mass.shape[0]
+    lu = scipy.linalg.lu_factor(mass, check_finite=False)
+    a = np.zeros((2 * n, 2 * n))
+    a[:n, :n] = -scipy.linalg.lu_solve(lu, gyroscopic, check_finite=False)
+    a[:n, n:] = -scipy.linalg.lu_solve(lu, stiffness, check_finite=False)
+    a[n:, :n] = np.eye(n)
+    return a
+
+
+def first_order_pencil(mass: np.ndarray, gyroscopic: np.ndarray, stiffness: np.ndarray):
+    """(E, F) of E ẋ + F x = 0 with E = [[M, 0], [0, M]], F = [[G, K], [−M, 0]]."""
+    n = mass.shape[0]
+    e = np.zeros((2 * n, 2 * n))
+    e[:n, :n] = mass
+    e[n:, n:] = mass
+    f = np.zeros((2 * n, 2 * n))
+    f[:n, :n] = gyroscopic
+    f[:n, n:] = stiffness
+    f[n:, :n] = -mass
+    return e, f
+
+
+def descending_real_order(eigenvalues: np.ndarray) -> np.ndarray:
+    """Indices sorting ``eigenvalues`` by descending real part, ties by descending imag."""
+    return np.lexsort((-eigenvalues.imag, -eigenvalues.real))
+
+
+@dataclass(frozen=True)
+class FrozenEigen:
+    """All 2n̄ frozen eigenvalues at one (L, L̇, σ̄, μ), sorted by descending real part.
+
+    ``right[:, i]`` (and ``left[:, i]``) is the eigenvector of ``eigenvalues[i]`` on
+    x = [q̇; q] (unit 2-norm as LAPACK returns it); :attr:`q_part` is its q̄ half (the
+    deflection pattern, for plotting with :func:`sailsim.field.deflection_field`).
+    """
+
+    length: float  # m
+    rate: float  # m/s
+    prestress: float  # Pa
+    membrane_density: float  # kg/m²
+    eigenvalues: np.ndarray  # (2n̄,) complex, 1/s
+    right: np.ndarray | None = None  # (2n̄, 2n̄)
+    left: np.ndarray | None = None  # (2n̄, 2n̄), yᴴ A = λ yᴴ
+
+    @property
+    def size(self) -> int:
+        return self.eigenvalues.size // 2
+
+    @property
+    def q_part(self) -> np.ndarray:
+        if self.right is None:
+            raise ValueError("eigenvectors were not computed: pass vectors='right'")
+        return self.right[self.size :, :]
+
+    @property
+    def growth_rate(self) -> float:
+        """max Re λ [1/s]."""
+        return float(self.eigenvalues.real.max())
+
+    def distinct(self, count: int = 3) -> np.ndarray:
+        """The first ``count`` distinct eigenvalues (see :func:`distinct_indices`)."""
+        return self.eigenvalues[distinct_indices(self.eigenvalues, count)]
+
+
+def frozen_eigenvalues(
+    model: SailModel,
+    length: float,
+    rate: float,
+    prestress: float | None = None,
+    *,
+    membrane_density: float | None = None,
+    form: Form = "standard",
+    vectors: Vectors = None,
+) -> FrozenEigen:
+    """The 2n̄ eigenvalues λ of det(λ²M + λG + K) = 0 at fixed length ``length`` [m],
+    constant rate ``rate`` [m/s] (L̈ = 0) and L0 = L (MODEL.md §8.3), sorted by descending
+    real part. ``prestress`` [Pa] and ``membrane_density`` [kg/m²] override the model's.
+
+    ``form`` picks the standard matrix A or the generalized pencil (E, F) (module docstring);
+    ``vectors`` = "right" adds right eigenvectors, "both" right and left ones.
+    """
+    if form not in ("standard", "pencil"):
+        raise ValueError(f"form must be 'standard' or 'pencil', got {form!r}")
+    if vectors not in (None, "right", "both"):
+        raise ValueError(f"vectors must be None, 'right' or 'both', got {vectors!r}")
+    fm = frozen_model(model, prestress, membrane_density)
+    M, G, K = fm.matrices(length, rate, 0.0)
+    left = vectors == "both"
+    if form == "standard":
+        a, b = first_order_matrix(M, G, K), None
+    else:
+        e, f = first_order_pencil(M, G, K)
+        a, b = -f, e
+    if vectors is None:
+        lam = scipy.linalg.eigvals(a, b, check_finite=False, overwrite_a=True)
+        vl = vr = None
+    else:
+        out = scipy.linalg.eig(a, b, left=left, right=True, check_finite=False, overwrite_a=True)
+        lam, vl, vr = (out[0], out[1], out[2]) if left else (out[0], None, out[1])
+    if b is not None:
+        lam = np.asarray(lam, dtype=complex)
+        if not np.all(np.isfinite(lam)):
+            raise FloatingPointError("the pencil has infinite eigenvalues (singular mass?)")
+    order = descending_real_order(lam)
+    return FrozenEigen(
+        length=float(length),
+        rate=float(rate),
+        prestress=fm.params.tip_prestress,
+        membrane_density=fm.params.membrane_areal_density,
+        eigenvalues=lam[order],
+        right=None if vr is None else _unit_columns(vr[:, order]),
+        left=None if vl is None else _unit_columns(vl[:, order]),
+    )
+
+
+def _unit_columns(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=0)
+
+
+def growth_rate(
+    model: SailModel,
+    length: float,
+    rate: float,
+    prestress: float | None = None,
+    membrane_density: float | None = None,
+) -> tuple[float, complex, float]:
+    """(max Re λ, the eigenvalue attaining it, max |λ|) at one frozen point."""
+    lam = frozen_eigenvalues(model, length, rate, prestress, membrane_density=membrane_density)
+    return float(lam.eigenvalues[0].real), complex(lam.eigenvalues[0]), float(
+        np.abs(lam.eigenvalues).max()
+    )
+
+
+# -- distinct eigenvalues ----------------------------------------------------------------------
+
+
+def distinct_indices(eigenvalues: np.ndarray, count: int, rtol: float = 1e-7) -> np.ndarray:
+    """Indices of the first ``count`` distinct eigenvalues, in the given order, as the paper
+    plots them: one of each complex-conjugate pair (the one with Im λ ≥ 0), one of each
+    degenerate pair (|λᵢ − λⱼ| ≤ rtol · max(|λᵢ|, |λⱼ|); the full sail's symmetric pairs agree
+    to rounding, ~1e-13, while its nearly equal quadrant modes differ by ~1e-5)."""
+    lam = np.asarray(eigenvalues)
+    scale = np.abs(lam).max() if lam.size else 1.0
+    picked: list[int] = []
+    for i, value in enumerate(lam):
+        if value.imag < -REAL_RTOL * scale:
+            continue
+        if any(
+            abs(value - lam[j]) <= rtol * max(abs(value), abs(lam[j]), 1e-300) for j in picked
+        ):
+            continue
+        picked.append(i)
+        if len(picked) == count:
+            break
+    return np.array(picked, dtype=int)
+
+
+# -- branch tracking ---------------------------------------------------------------------------
+
+
+def tracking_vectors(eigenvalues: np.ndarray, right: np.ndarray, mass: np.ndarray) -> np.ndarray:
+    """diag(R, R) x̃ with x̃ = [q̇/|λ|; q] the balanced right eigenvectors and M = RᵀR, scaled
+    to unit length: their Euclidean products are the M-weighted products of the module
+    docstring."""
+    n = right.shape[0] // 2
+    r = scipy.linalg.cholesky(mass, lower=False, check_finite=False)
+    scale = np.maximum(np.abs(eigenvalues), 1e-300)
+    v = np.empty(right.shape, dtype=complex)
+    v[:n] = r @ (right[:n] / scale)
+    v[n:] = r @ right[n:]
+    return v / np.linalg.norm(v, axis=0)
+
+
+def match_branches(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """``perm`` with ``current[:, perm[i]]`` the continuation of ``previous[:, i]``: the
+    assignment maximising Σ |⟨previousᵢ, currentⱼ⟩| (vectors of unit length)."""
+    overlap = np.abs(previous.conj().T @ current)
+    rows, cols = scipy.optimize.linear_sum_assignment(overlap, maximize=True)
+    perm = np.empty_like(cols)
+    perm[rows] = cols
+    return perm
+
+
+@dataclass(frozen=True)
+class TrackedLine:
+    """Eigenvalues along a line of points, column j following one branch; the tracking
+    vectors of the first and last points (same column order) allow stitching lines."""
+
+    eigenvalues: np.ndarray  # (P, 2n̄)
+    first_vectors: np.ndarray  # (2n̄, 2n̄)
+    last_vectors: np.ndarray  # (2n̄, 2n̄)
+
+
+def track_line(model: SailModel, points: Sequence[tuple[float, float, float, float]]):
+    """Solve the frozen problem at ``points`` = [(length, rate, prestress, density), …] in
+    order and follow every branch by eigenvector continuity. Column order: descending real
+    part at the first point."""
+    eigs: list[np.ndarray] = []
+    first = previous = None
+    for length, rate, prestress, density in points:
+        fm = frozen_model(model, prestress, density)
+        fe = frozen_eigenvalues(fm, length, rate, vectors="right")
+        vec = tracking_vectors(fe.eigenvalues, fe.right, fm.matrices(length, rate)[0])
+        lam = fe.eigenvalues
+        if previous is not None:
+            perm = match_branches(previous, vec)
+            lam, vec = lam[perm], vec[:, perm]
+        else:
+            first = vec
+        eigs.append(lam)
+        previous = vec
+    return TrackedLine(np.array(eigs), first, previous)
+
+
+def stitch_lines(parts: Sequence[TrackedLine]) -> np.ndarray:
+    """Join consecutive :class:`TrackedLine` pieces of one line into (P, 2n̄) tracked
+    eigenvalues, continuing each branch from the last point of one piece to the first point
+    of the next (the same step :func:`track_line` takes inside a piece)."""
+    out = [parts[0].eigenvalues]
+    order = np.arange(parts[0].eigenvalues.shape[1])  # global branch -> column of this piece
+    for prev, cur in zip(parts[:-1], parts[1:], strict=True):
+        step = match_branches(prev.last_vectors, cur.first_vectors)
+        order = step[order]
+        out.append(cur.eigenvalues[:, order])
+    return np.concatenate(out, axis=0)
+
+
+def sort_line(eigenvalues: np.ndarray) -> np.ndarray:
+    """Plain per-point sorting (descending real part), for comparison with tracking."""
+    return np.array([row[descending_real_order(row)] for row in eigenvalues])
+
+
+# -- critical prestress and rate ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CriticalPoint:
+    """Where the most unstable eigenvalue crosses the imaginary axis.
+
+    ``status``: "crossing" (``value`` found, to ``tolerance``), "stable" (no eigenvalue with
+    Re λ > 0 in the searched range: ``value`` None), "unstable" (unstable across the whole
+    searched range: ``value`` None). ``kind``: "flutter" (a complex pair crosses, at
+    ``frequency_rad_s`` = |Im λ|) or "divergence" (a real eigenvalue crosses, frequency 0).
+    """
+
+    parameter: Literal["prestress", "rate"]
+    value: float | None  # Pa for prestress, m/s for rate
+    status: Literal["crossing", "stable", "unstable"]
+    kind: Literal["flutter", "divergence"] | None
+    eigenvalue: complex | None
+    frequency_rad_s: float | None
+    length: float
+    rate: float | None  # the fixed rate (critical prestress) or None
+    prestress: float | None  # the fixed prestress (critical rate) or None
+    membrane_density: float
+    search_range: tuple[float, float]
+    tolerance: float
+
+    def to_dict(self) -> dict:
+        return {
+            "critical_prestress_pa" if self.parameter == "prestress" else "critical_rate_m_s": (
+                self.value
+            ),
+            "status": self.status,
+            "kind": self.kind,
+            "frequency_rad_s": self.frequency_rad_s,
+            "eigenvalue_real": None if self.eigenvalue is None else self.eigenvalue.real,
+            "eigenvalue_imag": None if self.eigenvalue is None else self.eigenvalue.imag,
+            "length_m": self.length,
+            "rate_m_s": self.rate,
+            "prestress_pa": self.prestress,
+            "membrane_density_kg_m2": self.membrane_density,
+            "search_range": list(self.search_range),
+            "tolerance": self.tolerance,
+        }
+
+
+def _classify(lam: complex, scale: float) -> tuple[str, float]:
+    if abs(lam.imag) <= REAL_RTOL * scale:
+        return "divergence", 0.0
+    return "flutter", abs(lam.imag)
+
+
+def _critical(
+    evaluate: Callable[[float], tuple[float, complex, float]],
+    grid: np.ndarray,
+    unstable_above: bool,
+    tolerance: float,
+) -> tuple[str, float | None, complex | None, float]:
+    """Bracket the stability change on ``grid`` and refine it with brentq.
+
+    ``unstable_above`` False (prestress): the answer is the largest grid interval where the
+    growth changes from > 0 (below) to ≤ 0 (above). True (rate): the smallest interval where
+    it changes from ≤ 0 to > 0. Returns (status, value, eigenvalue at the crossing, scale).
+    """
+    values = [evaluate(x) for x in grid]
+    growth = np.array([v[0] for v in values])
+    scale = max(v[2] for v in values)
+    unstable = growth > GROWTH_RTOL * scale
+    if not unstable.any():
+        return "stable", None, None, scale
+    if unstable.all():
+        return "unstable", None, None, scale
+    if unstable_above:
+        i = int(np.argmax(unstable))  # first unstable point
+        if i == 0:
+            return "unstable", None, None, scale
+        a, b = grid[i - 1], grid[i]
+    else:
+        i = len(grid) - 1 - int(np.argmax(unstable[::-1]))  # last unstable point
+        if i == len(grid) - 1:
+            return "unstable", None, None, scale
+        a, b = grid[i], grid[i + 1]
+    threshold = GROWTH_RTOL * scale
+    value = scipy.optimize.brentq(lambda x: evaluate(x)[0] - threshold, a, b, xtol=tolerance)
+    # the crossing eigenvalue, read just on the unstable side of the root
+    side = value + tolerance if unstable_above else value - tolerance
+    side = min(max(side, grid[0]), grid[-1])
+    return "crossing", float(value), evaluate(side)[1], scale
+
+
+def critical_prestress(
+    model: SailModel,
+    length: float,
+    rate: float,
+    *,
+    membrane_density: float | None = None,
+    search: tuple[float, float] = (10.0, 1000.0),
+    num: int = 100,
+    tolerance: float = 0.1,
+) -> CriticalPoint:
+    """The largest tip prestress σ̄_c [Pa] below which some frozen eigenvalue has Re λ > 0,
+    at fixed length ``length`` [m] and rate ``rate`` [m/s] (L̈ = 0, L0 = L).
+
+    Method: max Re λ on ``num`` evenly spaced prestresses over ``search``; the highest grid
+    interval where it changes sign is refined with ``scipy.optimize.brentq`` to
+    ``tolerance`` Pa. Growth counts only above GROWTH_RTOL · max|λ| (rounding at L̇ = 0).
+    The crossing is a flutter (complex pair, frequency |Im λ|) or a divergence (real λ).
+
+    Why σ̄_c hardly depends on L when L0 = L. Substitute λ = Λ/L into
+    det(λ²M + λG + K) = 0 at L̈ = 0. The membrane terms (MODEL.md §5) become
+
+        λ²M_M = Λ² μ ∫AAᵀ,   λ(Ṁ_M + G_M − G_Mᵀ) = Λ μL̇ (2∫AAᵀ + ∫ABᵀ − ∫BAᵀ),
+        K_M,U = σ̄h ∫(x̂+ŷ)(C−D)(C−D)ᵀ  (L/L0 = 1),   Ġ_M − K_M,T = μL̇² (∫ABᵀ − ∫BBᵀ),
+
+    all free of L: the membrane's spectrum is Λ(σ̄, L̇, μ)/L, so Re λ changes sign at the same
+    σ̄ at every length (only the time scale, ∝ L, changes). The booms do not scale this way:
+    relative to the membrane terms, boom inertia, gyroscopic and transport terms carry
+    ρ/(μL) (ρL vs μL²), the preload carries σ̄A/(σ̄hL) = A/(hL), and the bending stiffness
+    EI/L³ against σ̄h carries EI/(σ̄hL³). For the paper's sail ρ/(μL) ≤ 0.04 (light, 40 m),
+    A/(hL) ≤ 0.08, and EI/(σ̄hL³) ≥ 9 (500 Pa, 100 m): the booms are light and far stiffer than
+    the membrane, so in the low membrane modes that go unstable they barely move and their
+    L-dependence hardly reaches σ̄_c.
+    """
+    fm = frozen_model(model, membrane_density=membrane_density)
+    grid = _grid(search, num, "prestress search range")
+
+    def evaluate(s: float):
+        return growth_rate(fm, length, rate, s)
+
+    status, value, lam, scale = _critical(evaluate, grid, unstable_above=False,
+                                          tolerance=tolerance)  # fmt: skip
+    kind, freq = _classify(lam, scale) if lam is not None else (None, None)
+    return CriticalPoint(
+        parameter="prestress", value=value, status=status, kind=kind, eigenvalue=lam,
+        frequency_rad_s=freq, length=float(length), rate=float(rate), prestress=None,
+        membrane_density=fm.params.membrane_areal_density,
+        search_range=(float(grid[0]), float(grid[-1])), tolerance=tolerance,
+    )  # fmt: skip
+
+
+def critical_rate(
+    model: SailModel,
+    length: float,
+    prestress: float,
+    *,
+    membrane_density: float | None = None,
+    search: tuple[float, float] = (0.0, 2.0),
+    num: int = 81,
+    tolerance: float = 1e-4,
+) -> CriticalPoint:
+    """The smallest constant deployment rate L̇_c [m/s] above which some frozen eigenvalue has
+    Re λ > 0, at fixed length [m] and tip prestress [Pa] (the inverse of
+    :func:`critical_prestress`; same method, refined to ``tolerance`` m/s)."""
+    fm = frozen_model(model, prestress=prestress, membrane_density=membrane_density)
+    grid = _grid(search, num, "rate search range")
+
+    def evaluate(r: float):
+        return growth_rate(fm, length, r)
+
+    status, value, lam, scale = _critical(evaluate, grid, unstable_above=True,
+                                          tolerance=tolerance)  # fmt: skip
+    kind, freq = _classify(lam, scale) if lam is not None else (None, None)
+    return CriticalPoint(
+        parameter="rate", value=value, status=status, kind=kind, eigenvalue=lam,
+        frequency_rad_s=freq, length=float(length), rate=None, prestress=float(prestress),
+        membrane_density=fm.params.membrane_areal_density,
+        search_range=(float(grid[0]), float(grid[-1])), tolerance=tolerance,
+    )  # fmt: skip
+
+
+def _grid(search: tuple[float, float], num: int, what: str) -> np.ndarray:
+    lo, hi = (float(v) for v in search)
+    if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo) or num < 2:
+        raise ValueError(f"{what} must be finite with from < to and num >= 2, got "
+                         f"{lo}..{hi} with num = {num}")  # fmt: skip
+    return np.linspace(lo, hi, num)
+
+
+def _critical_prestress_task(args) -> dict:
+    model, length, rate, density, search, num, tolerance = args
+    return critical_prestress(
+        model, length, rate, membrane_density=density, search=search, num=num,
+        tolerance=tolerance,
+    ).to_dict()  # fmt: skip
+
+
+def stability_boundary(
+    model: SailModel,
+    length: float,
+    rates: Iterable[float],
+    *,
+    membrane_density: float | None = None,
+    search: tuple[float, float] = (10.0, 1000.0),
+    num: int = 100,
+    tolerance: float = 0.1,
+    map_function: Callable = map,
+):
+    """The stability boundary σ̄_c(L̇) at one length: :func:`critical_prestress` for each
+    rate, as an ``xarray.Dataset`` on dimension ``rate``. ``critical_prestress`` is NaN where
+    no crossing lies in ``search``; ``status`` says which side ("stable": stable throughout,
+    "unstable": unstable throughout). ``map_function`` (e.g. an executor's ``map``) runs the
+    rates in parallel; points are independent."""
+    import xarray as xr
+
+    fm = frozen_model(model, membrane_density=membrane_density)
+    rates = np.asarray(list(rates), dtype=float)
+    tasks = [(fm, float(length), float(r), None, search, num, tolerance) for r in rates]
+    results = list(map_function(_critical_prestress_task, tasks))
+    nan = float("nan")
+
+    def col(key, fill=nan):
+        return np.array([fill if r[key] is None else r[key] for r in results])
+
+    ds = xr.Dataset(
+        {
+            "critical_prestress": ("rate", col("critical_prestress_pa")),
+            "frequency": ("rate", col("frequency_rad_s")),
+            "eigenvalue_real": ("rate", col("eigenvalue_real")),
+            "eigenvalue_imag": ("rate", col("eigenvalue_imag")),
+            "kind": ("rate", np.array([r["kind"] or "" for r in results], dtype=object)),
+            "status": ("rate", np.array([r["status"] for r in results], dtype=object)),
+        },
+        coords={"rate": ("rate", rates), "length": float(length),
+                "membrane_density": fm.params.membrane_areal_density},
+    )  # fmt: skip
+    ds["critical_prestress"].attrs.update(units="Pa", long_name="critical tip prestress")
+    ds["frequency"].attrs.update(units="rad/s", long_name="crossing frequency |Im λ|")
+    ds["rate"].attrs.update(units="m/s", long_name="deployment rate")
+    ds["length"].attrs.update(units="m", long_name="frozen boom length")
+    ds["membrane_density"].attrs.update(units="kg/m2")
+    ds.attrs.update(
+        analysis="frozen stability boundary (MODEL.md §8.3), L0 = L, L̈ = 0",
+        search_from_pa=float(search[0]), search_to_pa=float(search[1]), search_num=int(num),
+        tolerance_pa=float(tolerance),
+    )  # fmt: skip
+    return ds
+
+
+# -- sensitivities -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Sensitivities:
+    """dλ/dσ̄ [1/(s Pa)] and dλ/dL̇ [1/m] of every eigenvalue (order of ``eigenvalues``)."""
+
+    eigenvalues: np.ndarray
+    d_prestress: np.ndarray
+    d_rate: np.ndarray
+
+
+def eigenvalue_sensitivities(
+    model: SailModel,
+    length: float,
+    rate: float,
+    prestress: float | None = None,
+    *,
+    membrane_density: float | None = None,
+) -> Sensitivities:
+    """First-order perturbation dλ = yᴴ (dA) x / yᴴ x of every (simple) eigenvalue, with x, y
+    the right and left eigenvectors of A and dA = [[−M⁻¹dG, −M⁻¹dK], [0, 0]] (M depends on
+    neither σ̄ nor L̇).
+
+    The derivatives of G and K come from :meth:`SailModel.coefficients`: at L̈ = 0 and L0 = L
+    the stiffness is affine in σ̄ (σ̄h U_ten − σ̄A/L U_pre), G is linear in L̇ and K is
+    quadratic in L̇ (μL̇², ρL̇²/L terms), so dK/dσ̄ = K(σ̄=1) − K(σ̄=0), dG/dL̇ = G(L̇=1) and
+    dK/dL̇ = 2L̇ (K(L̇=1) − K(L̇=0)). Meaningless for a defective or degenerate eigenvalue.
+    """
+    fm = frozen_model(model, prestress, membrane_density)
+    fe = frozen_eigenvalues(fm, length, rate, vectors="both")
+    n = fe.size
+    M, _, _ = fm.matrices(length, rate, 0.0)
+    U = fm.constants.stack
+    Ug = fm.gyroscopic_constants()
+
+    def combine(weights, stack):
+        return np.tensordot(weights, stack, axes=1)
+
+    _, _, k1 = frozen_model(fm, prestress=1.0).coefficients(length, rate)
+    _, _, k0 = frozen_model(fm, prestress=0.0).coefficients(length, rate)
+    dk_dsigma = combine(k1 - k0, U)
+    _, g1, kr1 = fm.coefficients(length, 1.0)
+    _, _, kr0 = fm.coefficients(length, 0.0)
+    dg_drate = combine(g1, Ug)
+    dk_drate = combine(2.0 * rate * (kr1 - kr0), U)
+
+    lu = scipy.linalg.lu_factor(M, check_finite=False)
+    x, y = fe.right, fe.left
+    denom = np.sum(y.conj() * x, axis=0)
+
+    def sensitivity(dg, dk):
+        top = np.zeros((n, 2 * n), dtype=complex)
+        if dg is not None:
+            top += dg @ x[:n]
+        top += dk @ x[n:]
+        da_x = -scipy.linalg.lu_solve(lu, top, check_finite=False)
+        return np.sum(y[:n].conj() * da_x, axis=0) / denom
+
+    return Sensitivities(
+        eigenvalues=fe.eigenvalues,
+        d_prestress=sensitivity(None, dk_dsigma),
+        d_rate=sensitivity(dg_drate, dk_drate),
+    )

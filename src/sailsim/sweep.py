@@ -1,0 +1,445 @@
+"""Frozen-eigenvalue sweeps over a grid of prestress, rate, length and membrane density, run
+on an executor, with tracked branches and a resumable sidecar store (MODEL.md §8.3).
+
+Work units. The grid is cut into *lines* along the tracked dimension (one line per
+combination of the other swept values) and each line into *chunks* of at most
+``chunk_size`` points. A task solves one chunk and tracks its branches
+(:func:`sailsim.stability.track_line`); chunks of a line are joined by the same
+eigenvector-continuity step (:func:`sailsim.stability.stitch_lines`), so the result does not
+depend on the chunking, the executor or the number of workers. The chunking depends only on
+the grid, so every executor runs exactly the same tasks.
+
+Executors:
+
+- ``"local"`` (default): a ``ProcessPoolExecutor`` with one worker per core (spawned
+  processes). BLAS is pinned to one thread per worker: OPENBLAS/OMP/MKL_NUM_THREADS=1 are
+  set in the environment the workers are spawned with, which a worker reads before it ever
+  imports numpy (an initializer would run too late: unpickling it already imports sailsim
+  and with it numpy). The parent's own BLAS is unaffected and its environment restored.
+- ``"serial"``: in this process (BLAS threads as this process has them).
+- a Dask scheduler address ``tcp://HOST:PORT`` or a ``distributed.Client``; Dask workers
+  started by a nanny pin BLAS the same way (``distributed.nanny.pre-spawn-environ``).
+  Dask is imported only here, so it stays an optional extra.
+- any ``concurrent.futures.Executor``.
+
+Store. With ``store`` (a directory; :func:`store_path_for` names the one next to an output
+file) every finished chunk is saved at once as ``<key>.npz``, written to a temporary file and
+renamed; the key hashes the model (constant matrices and parameters) and the chunk's points.
+A re-run with the same arguments loads the chunks it finds and computes only the others.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import as_completed as futures_as_completed
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass
+from itertools import product
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .model import SailModel
+from .stability import TrackedLine, distinct_indices, frozen_model, stitch_lines, track_line
+
+#: Canonical order of the sweep dimensions in the output Dataset.
+SWEEP_DIMS = ("membrane_density", "length", "rate", "prestress")
+UNITS = {"membrane_density": "kg/m2", "length": "m", "rate": "m/s", "prestress": "Pa"}
+LONG_NAMES = {
+    "membrane_density": "membrane areal density μ",
+    "length": "frozen boom length L",
+    "rate": "deployment rate L̇",
+    "prestress": "tip prestress σ̄",
+}
+_BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+# -- executors ---------------------------------------------------------------------------------
+
+
+@contextmanager
+def single_threaded_blas_environment() -> Iterator[None]:
+    """Set OPENBLAS/OMP/MKL_NUM_THREADS=1 in os.environ for processes spawned inside."""
+    old = {k: os.environ.get(k) for k in _BLAS_THREAD_VARIABLES}
+    os.environ.update({k: "1" for k in _BLAS_THREAD_VARIABLES})
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+class Runner:
+    """Submit tasks to a concurrent.futures executor, a Dask client, or run them inline."""
+
+    def __init__(self, backend: Any = None, kind: str = "serial") -> None:
+        self.backend, self.kind = backend, kind
+
+    @property
+    def workers(self) -> int:
+        if self.kind == "dask":
+            return max(1, sum(self.backend.nthreads().values()))
+        if self.kind == "futures":
+            return getattr(self.backend, "_max_workers", 1)
+        return 1
+
+    def unordered(self, fn: Callable, tasks: Sequence[tuple]) -> Iterator[tuple[int, Any]]:
+        """Yield (index, fn(*tasks[index])) as results arrive."""
+        if self.kind == "serial":
+            for i, args in enumerate(tasks):
+                yield i, fn(*args)
+            return
+        if self.kind == "dask":
+            from distributed import as_completed
+
+            futures = [self.backend.submit(fn, *args, pure=False) for args in tasks]
+            index = {f.key: i for i, f in enumerate(futures)}
+            for f in as_completed(futures):
+                yield index[f.key], f.result()
+            return
+        futures = {self.backend.submit(fn, *args): i for i, args in enumerate(tasks)}
+        for f in futures_as_completed(futures):
+            yield futures[f], f.result()
+
+    def map(self, fn: Callable, items: Sequence) -> list:
+        """Ordered ``[fn(item) for item in items]``."""
+        out: list = [None] * len(items)
+        for i, value in self.unordered(fn, [(item,) for item in items]):
+            out[i] = value
+        return out
+
+
+@contextmanager
+def open_runner(executor: Any = "local", workers: int | None = None) -> Iterator[Runner]:
+    """A :class:`Runner` for ``executor``: "local" (process pool, ``workers`` processes,
+    default every core), "serial", a Dask address "tcp://…" / "tls://…" /
+    "inproc://…", a ``distributed.Client``, or a ``concurrent.futures.Executor``."""
+    if executor is None:
+        executor = "local"
+    if isinstance(executor, Executor):
+        yield Runner(executor, "futures")
+        return
+    if isinstance(executor, str) and executor == "serial":
+        yield Runner()
+        return
+    if isinstance(executor, str) and executor == "local":
+        n = workers or os.cpu_count() or 1
+        if n < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        import multiprocessing
+
+        with single_threaded_blas_environment():
+            pool = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
+            try:
+                yield Runner(pool, "futures")
+            finally:
+                pool.shutdown(wait=True, cancel_futures=True)
+        return
+    if isinstance(executor, str) and "://" in executor:
+        try:
+            from distributed import Client
+        except ImportError:  # pragma: no cover - depends on the installation
+            raise ImportError(
+                "a Dask scheduler address needs the optional dependency 'distributed' "
+                "(pip install 'sailsim[dask]')"
+            ) from None
+        client = Client(executor, set_as_default=False)
+        try:
+            yield Runner(client, "dask")
+        finally:
+            client.close()
+        return
+    if type(executor).__name__ == "Client" and hasattr(executor, "submit"):
+        yield Runner(executor, "dask")
+        return
+    raise ValueError(
+        f"executor must be 'local', 'serial', a scheduler address like tcp://HOST:PORT, a "
+        f"distributed.Client or a concurrent.futures.Executor, got {executor!r}"
+    )
+
+
+# -- the store ---------------------------------------------------------------------------------
+
+
+def store_path_for(output: str | Path) -> Path:
+    """The sidecar store of an output file: ``sweep.nc`` → ``sweep.nc.parts/``."""
+    output = Path(output)
+    return output.with_name(output.name + ".parts")
+
+
+def model_fingerprint(model: SailModel) -> str:
+    """A hash of everything the frozen solve depends on: constant matrices and parameters."""
+    h = hashlib.sha256()
+    h.update(np.ascontiguousarray(model.constants.stack).tobytes())
+    h.update(json.dumps(asdict(model.params), sort_keys=True).encode())
+    h.update(model.layout.name.encode())
+    return h.hexdigest()
+
+
+class SweepStore:
+    """A directory of finished chunks (``<key>.npz``), written atomically."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.loaded = 0  # chunks found in the store during the last sweep
+        self.computed = 0  # chunks computed (and saved) during the last sweep
+
+    def key(self, fingerprint: str, points: Sequence[tuple[float, ...]]) -> str:
+        text = json.dumps([fingerprint, [[repr(float(v)) for v in p] for p in points]])
+        return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+    def load(self, key: str) -> TrackedLine | None:
+        file = self.path / f"{key}.npz"
+        if not file.is_file():
+            return None
+        try:
+            with np.load(file) as data:
+                return TrackedLine(data["eigenvalues"], data["first_vectors"],
+                                   data["last_vectors"])  # fmt: skip
+        except (OSError, ValueError, KeyError):  # unreadable: recompute it
+            return None
+
+    def save(self, key: str, part: TrackedLine) -> None:
+        self.path.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".npz", dir=self.path)
+        os.close(fd)
+        try:
+            np.savez(tmp, eigenvalues=part.eigenvalues, first_vectors=part.first_vectors,
+                     last_vectors=part.last_vectors)  # fmt: skip
+            os.replace(tmp, self.path / f"{key}.npz")
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+
+    def remove(self) -> None:
+        shutil.rmtree(self.path, ignore_errors=True)
+
+
+# -- the sweep ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Chunk:
+    line: int
+    start: int
+    points: tuple[tuple[float, float, float, float], ...]  # (L, L̇, σ̄, μ)
+
+
+def _solve_chunk(model: SailModel, points) -> TrackedLine:
+    return track_line(model, points)
+
+
+def _as_axis(name: str, value) -> tuple[np.ndarray, bool]:
+    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a number or a non-empty 1-D sequence, got {value!r}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} values must be finite, got {arr.tolist()}")
+    if name in ("length", "membrane_density") and np.any(arr <= 0):
+        raise ValueError(f"{name} values must be > 0, got {arr.tolist()}")
+    if name == "prestress" and np.any(arr < 0):
+        raise ValueError(f"prestress values must be >= 0, got {arr.tolist()}")
+    return arr, np.ndim(value) > 0
+
+
+def sweep(
+    model: SailModel,
+    *,
+    prestress: float | Sequence[float],
+    rate: float | Sequence[float],
+    length: float | Sequence[float],
+    membrane_density: float | Sequence[float] | None = None,
+    track: str | None = None,
+    executor: Any = "local",
+    workers: int | None = None,
+    store: str | Path | SweepStore | None = None,
+    progress: bool = False,
+    chunk_size: int = 32,
+) -> xr.Dataset:
+    """Frozen eigenvalues (L̈ = 0, L0 = L) on the grid of the given values, branches tracked
+    along ``track`` (default: prestress if swept, else the last swept dimension).
+
+    Every argument given as a sequence becomes a dimension (in the order of SWEEP_DIMS); a
+    number becomes a scalar coordinate. ``membrane_density`` None keeps the model's μ.
+
+    Returns an ``xarray.Dataset`` with ``eigenvalue_real``, ``eigenvalue_imag`` [1/s] on
+    (swept dims…, ``branch``) — branch j follows one eigenvalue along ``track``, numbered by
+    descending real part at the first point of each line — and ``growth_rate`` = max Re λ.
+    """
+    if chunk_size < 1:
+        raise ValueError(f"chunk_size must be >= 1, got {chunk_size}")
+    density = model.params.membrane_areal_density if membrane_density is None else membrane_density
+    given = {"membrane_density": density, "length": length, "rate": rate, "prestress": prestress}
+    axes, swept = {}, {}
+    for name in SWEEP_DIMS:
+        axes[name], swept[name] = _as_axis(name, given[name])
+    dims = [d for d in SWEEP_DIMS if swept[d]]
+    if track is None:
+        track = "prestress" if swept["prestress"] else (dims[-1] if dims else "prestress")
+    if track not in SWEEP_DIMS:
+        raise ValueError(f"track must be one of {', '.join(SWEEP_DIMS)}, got {track!r}")
+    others = [d for d in SWEEP_DIMS if d != track]
+    fm = frozen_model(model)
+    chunks = _make_chunks(axes, others, track, chunk_size)
+    n_lines = int(np.prod([axes[d].size for d in others]))
+    store_obj = store if isinstance(store, SweepStore) or store is None else SweepStore(store)
+    fingerprint = model_fingerprint(fm)
+    parts: dict[tuple[int, int], TrackedLine] = {}
+    missing: list[tuple[_Chunk, str | None]] = []
+    if store_obj is not None:
+        store_obj.loaded = store_obj.computed = 0
+    for chunk in chunks:
+        key = store_obj.key(fingerprint, chunk.points) if store_obj is not None else None
+        part = store_obj.load(key) if store_obj is not None else None
+        if part is not None:
+            parts[chunk.line, chunk.start] = part
+            store_obj.loaded += 1
+        else:
+            missing.append((chunk, key))
+    total = sum(len(c.points) for c in chunks)
+    bar = _progress_bar(total, progress, initial=total - sum(len(c.points) for c, _ in missing))
+    try:
+        if missing:
+            with open_runner(executor, workers) as runner:
+                tasks = [(fm, c.points) for c, _ in missing]
+                for i, part in runner.unordered(_solve_chunk, tasks):
+                    chunk, key = missing[i]
+                    parts[chunk.line, chunk.start] = part
+                    if store_obj is not None:
+                        store_obj.save(key, part)
+                        store_obj.computed += 1
+                    if bar is not None:
+                        bar.update(len(chunk.points))
+    finally:
+        if bar is not None:
+            bar.close()
+    lines = []
+    for line in range(n_lines):
+        pieces = [parts[k] for k in sorted(k for k in parts if k[0] == line)]
+        lines.append(stitch_lines(pieces))
+    eig = np.array(lines).reshape([axes[d].size for d in others] + [axes[track].size, -1])
+    internal = others + [track, "branch"]
+    return _dataset(fm, axes, swept, dims, track, internal, eig, chunk_size)
+
+
+def _make_chunks(axes, others, track, chunk_size) -> list[_Chunk]:
+    values = axes[track]
+    pieces = int(np.ceil(values.size / chunk_size))
+    bounds = np.linspace(0, values.size, pieces + 1).round().astype(int)
+    chunks = []
+    for line, idx in enumerate(product(*(range(axes[d].size) for d in others))):
+        fixed = {d: float(axes[d][i]) for d, i in zip(others, idx, strict=True)}
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+            pts = []
+            for v in values[a:b]:
+                p = dict(fixed, **{track: float(v)})
+                pts.append((p["length"], p["rate"], p["prestress"], p["membrane_density"]))
+            chunks.append(_Chunk(line, int(a), tuple(pts)))
+    return chunks
+
+
+def _progress_bar(total: int, enabled: bool, initial: int = 0):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="pt", desc="frozen eigenvalues",
+                dynamic_ncols=True)  # fmt: skip
+
+
+def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size) -> xr.Dataset:
+    branch = np.arange(eig.shape[-1])
+    coords: dict[str, Any] = {}
+    for name in SWEEP_DIMS:
+        attrs = {"units": UNITS[name], "long_name": LONG_NAMES[name]}
+        if swept[name]:
+            coords[name] = xr.Variable(name, axes[name], attrs)
+        else:
+            coords[name] = xr.Variable((), axes[name][0], attrs)
+    coords["branch"] = xr.Variable("branch", branch, {"long_name": "tracked eigenvalue branch"})
+    # scalar (unswept) dimensions were carried as size-1 axes: drop them
+    keep = [i for i, d in enumerate(internal[:-1]) if swept[d]]
+    squeeze = tuple(i for i, d in enumerate(internal[:-1]) if not swept[d])
+    eig = eig.reshape(eig.shape) if not squeeze else np.squeeze(eig, axis=squeeze)
+    present = [internal[i] for i in keep] + ["branch"]
+    ds = xr.Dataset(
+        {
+            "eigenvalue_real": (present, eig.real, {"units": "1/s", "long_name": "Re λ"}),
+            "eigenvalue_imag": (present, eig.imag, {"units": "rad/s", "long_name": "Im λ"}),
+            "growth_rate": (present[:-1], eig.real.max(axis=-1),
+                            {"units": "1/s", "long_name": "max Re λ"}),
+        },
+        coords=coords,
+    )  # fmt: skip
+    ds = ds.transpose(*dims, "branch")
+    p = model.params
+    ds.attrs.update(
+        analysis="frozen eigenvalues (MODEL.md §8.3): L fixed, L̇ constant, L̈ = 0, L0 = L",
+        tracked_dimension=track if swept[track] else "",
+        tracking="eigenvector continuity, linear_sum_assignment on |<v_i, v_j>| of "
+        "balanced states [q̇/|λ|; q]",
+        branch_order="descending Re λ at the first point of each tracked line",
+        boom_modes=model.boom_modes,
+        membrane_modes=model.membrane_modes,
+        membrane_basis=model.membrane_basis,
+        layout=model.layout.name,
+        boom_linear_density_kg_m=p.boom_linear_density,
+        boom_bending_stiffness_n_m2=p.boom_bending_stiffness,
+        boom_cross_section_area_m2=p.boom_cross_section_area,
+        membrane_thickness_m=p.membrane_thickness,
+        boom_preload=int(p.boom_preload),
+        chunk_size=chunk_size,
+    )
+    return ds
+
+
+def distinct_branches(ds: xr.Dataset, count: int = 3, rtol: float = 1e-7) -> xr.Dataset:
+    """The first ``count`` distinct tracked branches of each line, as the paper plots them
+    (:func:`sailsim.stability.distinct_indices` at the first point of the tracked
+    dimension: one of each conjugate pair, one of each degenerate pair, in branch order).
+
+    Returns ``distinct_real``, ``distinct_imag`` on (swept dims…, ``mode``) and
+    ``distinct_branch``, the branch index each mode follows."""
+    track = ds.attrs.get("tracked_dimension") or None
+    re, im = ds["eigenvalue_real"], ds["eigenvalue_imag"]
+    if track is not None:
+        re = re.transpose(..., track, "branch")
+        im = im.transpose(..., track, "branch")
+    lam = re.values + 1j * im.values
+    lead = lam.shape[:-2] if track is not None else lam.shape[:-1]
+    lam = lam.reshape((-1,) + (lam.shape[-2:] if track is not None else (1, lam.shape[-1])))
+    picks = np.full((lam.shape[0], count), -1, dtype=int)
+    for i, line in enumerate(lam):
+        idx = distinct_indices(line[0], count, rtol)
+        picks[i, : idx.size] = idx
+    chosen = np.take_along_axis(lam, np.clip(picks, 0, None)[:, None, :], axis=-1)
+    chosen = np.where(picks[:, None, :] >= 0, chosen, np.nan + 0j)
+    line_dims = list(re.dims[:-2]) if track is not None else list(re.dims[:-1])
+    point_dims = line_dims + ([track] if track is not None else []) + ["mode"]
+    shape = lead + ((lam.shape[1],) if track is not None else ()) + (count,)
+    out = xr.Dataset(
+        {
+            "distinct_real": (point_dims, chosen.real.reshape(shape), {"units": "1/s"}),
+            "distinct_imag": (point_dims, chosen.imag.reshape(shape), {"units": "rad/s"}),
+            "distinct_branch": (line_dims + ["mode"], picks.reshape(lead + (count,))),
+        },
+        coords={k: v for k, v in ds.coords.items() if k != "branch"},
+    )
+    out = out.assign_coords(mode=np.arange(1, count + 1))
+    return out.transpose(*[d for d in ds["eigenvalue_real"].dims if d != "branch"], "mode")
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
+    """Write with the h5netcdf engine (complex values are already split into real/imag)."""
+    ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=False)
