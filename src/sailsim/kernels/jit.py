@@ -1,6 +1,6 @@
 """The one place that decides how sailsim's kernels are compiled.
 
-Every kernel goes through :func:`jit`: numba ``njit`` in nopython mode, compiled code cached on
+Every kernel goes through :func:`jit`: numba ``njit`` (nopython mode), compiled code cached on
 disk (``__pycache__`` next to the module) so that only the first run on a machine pays the
 compile time. Set ``SAILSIM_DISABLE_JIT=1`` to run the kernels as plain Python (debugging,
 coverage); results are the same, only slower.
@@ -14,7 +14,15 @@ import numba
 
 DISABLED = os.environ.get("SAILSIM_DISABLE_JIT", "") not in ("", "0")
 
-_OPTIONS = {"nopython": True, "cache": True, "nogil": True, "fastmath": False, "error_model": "numpy"}
+# njit is nopython mode. fastmath only allows reassociation (vectorised reductions) and fused
+# multiply-add: results change at rounding level, while inf/NaN keep IEEE semantics so that
+# the kernels' non-finite checks still work.
+_OPTIONS = {
+    "cache": True,
+    "nogil": True,
+    "fastmath": {"reassoc", "contract"},
+    "error_model": "numpy",
+}
 
 
 def jit(func=None, **overrides):

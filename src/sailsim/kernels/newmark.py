@@ -93,12 +93,13 @@ def lu_factor(A, piv):
                 A[k, j] = A[p, j]
                 A[p, j] = t
         inv = 1.0 / A[k, k]
+        row_k = A[k, k + 1 :]  # 1-D views from index 0 let LLVM vectorise the update
         for i in range(k + 1, n):
             f = A[i, k] * inv
             A[i, k] = f
-            if f != 0.0:
-                for j in range(k + 1, n):
-                    A[i, j] -= f * A[k, j]
+            row_i = A[i, k + 1 :]
+            for j in range(row_i.shape[0]):
+                row_i[j] -= f * row_k[j]
     return smallest
 
 
@@ -113,27 +114,31 @@ def lu_solve(LU, piv, b):
             b[k] = b[p]
             b[p] = t
     for i in range(n):
+        row = LU[i, :i]
         s = b[i]
-        for j in range(i):
-            s -= LU[i, j] * b[j]
+        for j in range(row.shape[0]):
+            s -= row[j] * b[j]
         b[i] = s
     for i in range(n - 1, -1, -1):
+        row = LU[i, i + 1 :]
+        tail = b[i + 1 :]
         s = b[i]
-        for j in range(i + 1, n):
-            s -= LU[i, j] * b[j]
+        for j in range(row.shape[0]):
+            s -= row[j] * tail[j]
         b[i] = s / LU[i, i]
 
 
 @jit
 def _combine(out, coef, stack, weight):
     """out += weight · Σ_c coef[c] stack[c] (zero coefficients skipped)."""
-    n0, n1 = out.shape
     for c in range(stack.shape[0]):
         w = coef[c] * weight[c]
         if w != 0.0:
-            for i in range(n0):
-                for j in range(n1):
-                    out[i, j] += w * stack[c, i, j]
+            for i in range(out.shape[0]):
+                out_i = out[i]
+                stack_i = stack[c, i]
+                for j in range(out_i.shape[0]):
+                    out_i[j] += w * stack_i[j]
 
 
 @jit
@@ -185,6 +190,77 @@ def newmark_dense(
 
 
 @jit
+def lu_solve_columns(LU, piv, B):
+    """Solve A X = B in place for every column of the row-major (n, k) matrix ``B``."""
+    n = LU.shape[0]
+    for r in range(n):
+        p = piv[r]
+        if p != r:
+            b_r = B[r]
+            b_p = B[p]
+            for c in range(b_r.shape[0]):
+                t = b_r[c]
+                b_r[c] = b_p[c]
+                b_p[c] = t
+    for i in range(n):
+        b_i = B[i]
+        for j in range(i):
+            f = LU[i, j]
+            b_j = B[j]
+            for c in range(b_i.shape[0]):
+                b_i[c] -= f * b_j[c]
+    for i in range(n - 1, -1, -1):
+        b_i = B[i]
+        for j in range(i + 1, n):
+            f = LU[i, j]
+            b_j = B[j]
+            for c in range(b_i.shape[0]):
+                b_i[c] -= f * b_j[c]
+        inv = 1.0 / LU[i, i]
+        for c in range(b_i.shape[0]):
+            b_i[c] *= inv
+
+
+@jit
+def partial_lu(A, piv, m):
+    """Eliminate the first ``m`` pivots of the (n, n + k) matrix ``A`` in place (partial
+    pivoting among rows < m), applying the row operations to all n + k columns.
+
+    With A = [[D, E, R_1], [F, H, R_2]] (D: m × m) this leaves L\\U of P·D, U_12 = L⁻¹P·E and
+    y = L⁻¹P·R_1 in the top rows, L_21 = F U⁻¹ and the Schur complement H − F D⁻¹ E (and
+    R_2 − F D⁻¹ R_1) in the bottom rows. Returns the smallest |pivot| (0.0 = singular)."""
+    n = A.shape[0]
+    w = A.shape[1]
+    smallest = np.inf
+    for k in range(m):
+        p = k
+        big = abs(A[k, k])
+        for i in range(k + 1, m):
+            if abs(A[i, k]) > big:
+                big = abs(A[i, k])
+                p = i
+        piv[k] = p
+        if big < smallest:
+            smallest = big
+        if big == 0.0:
+            return 0.0
+        if p != k:
+            for j in range(w):
+                t = A[k, j]
+                A[k, j] = A[p, j]
+                A[p, j] = t
+        inv = 1.0 / A[k, k]
+        row_k = A[k, k + 1 :]
+        for i in range(k + 1, n):
+            f = A[i, k] * inv
+            A[i, k] = f
+            row_i = A[i, k + 1 :]
+            for j in range(row_i.shape[0]):
+                row_i[j] -= f * row_k[j]
+    return smallest
+
+
+@jit
 def newmark_sail(
     quad_mk, quad_g, boom_mk, boom_g, boom_weight, quad_dofs, coef_m, coef_g, coef_k, dt, beta,
     gamma, q, v, a, out_every, out_q, out_v,
@@ -213,27 +289,39 @@ def newmark_sail(
     bdt2 = beta * dt * dt
     gdt = gamma * dt
 
+    # local order with the membrane first, so that a partial LU leaves the boom Schur block
+    order = np.empty(nt, dtype=np.int64)
+    for i in range(nm):
+        order[i] = n2 + i
+    for i in range(n2):
+        order[nm + i] = i
+    Qmk = np.empty_like(quad_mk)
+    Qg = np.empty_like(quad_g)
+    for c in range(n_qc):
+        for i in range(nt):
+            for j in range(nt):
+                Qmk[c, i, j] = quad_mk[c, order[i], order[j]]
+                Qg[c, i, j] = quad_g[c, order[i], order[j]]
+    dofs = np.empty((n_quad, nt), dtype=np.int64)
+    for c in range(n_quad):
+        for i in range(nt):
+            dofs[c, i] = quad_dofs[c, order[i]]
+
     q_star = np.empty(n)
     v_star = np.empty(n)
     a_new = np.empty(n)
-    Ml = np.empty((nt, nt))
     Gl = np.empty((nt, nt))
     Kl = np.empty((nt, nt))
     Sl = np.empty((nt, nt))
-    Mb = np.empty((nb, nb))
-    Gb = np.empty((nb, nb))
-    Kb = np.empty((nb, nb))
-    D = np.empty((nm, nm))
-    piv_d = np.empty(nm, dtype=np.int64)
-    WT = np.empty((n2, nm))  # rows: D⁻¹ E columns
+    A = np.empty((nt, nt + n_quad))  # [S_local | local loads of every quadrant]
+    piv = np.empty(nm, dtype=np.int64)
     Sbs = np.empty((nbs, nbs))
     piv_b = np.empty(nbs, dtype=np.int64)
-    rhs = np.empty(n)
     rb = np.empty(nbs)
-    ym = np.empty((n_quad, nm))
-    xl = np.empty(nt)
-    yl = np.empty(nt)
-    col = np.empty(nm)
+    Xq = np.empty((n_quad, nt))  # local q* of every quadrant, one row each
+    Vq = np.empty((n_quad, nt))
+    Y = np.empty((n_quad, nm))
+    Xb = np.empty((n_quad, n2))
     ones_q = np.ones(n_qc)
     saved = 0
 
@@ -244,90 +332,87 @@ def newmark_sail(
         newmark_predict(q, v, a, dt, beta, gamma, q_star, v_star)
 
         # -- local quadrant matrices (identical for all quadrants) -------------------------
-        Ml[:] = 0.0
         Gl[:] = 0.0
         Kl[:] = 0.0
-        _combine(Ml, cm[:n_qc], quad_mk, ones_q)
-        _combine(Gl, cg[:n_qc], quad_g, ones_q)
-        _combine(Kl, ck[:n_qc], quad_mk, ones_q)
+        _combine(Gl, cg[:n_qc], Qg, ones_q)
+        _combine(Kl, ck[:n_qc], Qmk, ones_q)
         for i in range(nt):
             for j in range(nt):
-                Sl[i, j] = Ml[i, j] + gdt * Gl[i, j] + bdt2 * Kl[i, j]
-
-        # -- right-hand side −(G q̇* + K q*), quadrants then booms --------------------------
-        rhs[:] = 0.0
-        for qd in range(n_quad):
+                Sl[i, j] = gdt * Gl[i, j] + bdt2 * Kl[i, j]
+        _combine(Sl, cm[:n_qc], Qmk, ones_q)
+        for i in range(nt):
+            a_i = A[i]
+            s_i = Sl[i]
             for j in range(nt):
-                xl[j] = q_star[quad_dofs[qd, j]]
-                yl[j] = v_star[quad_dofs[qd, j]]
+                a_i[j] = s_i[j]
+
+        # -- local loads −(G q̇* + K q*), one column per quadrant ---------------------------
+        for c in range(n_quad):
+            for j in range(nt):
+                Xq[c, j] = q_star[dofs[c, j]]
+                Vq[c, j] = v_star[dofs[c, j]]
+            x_c = Xq[c]
+            v_c = Vq[c]
             for i in range(nt):
+                k_i = Kl[i]
+                g_i = Gl[i]
                 acc = 0.0
                 for j in range(nt):
-                    acc += Kl[i, j] * xl[j] + Gl[i, j] * yl[j]
-                rhs[quad_dofs[qd, i]] -= acc
+                    acc += k_i[j] * x_c[j] + g_i[j] * v_c[j]
+                A[i, nt + c] = -acc
 
-        # -- boom Schur complement: boom blocks first --------------------------------------
+        # -- eliminate the membrane block: Schur complement and reduced loads -------------
+        if partial_lu(A, piv, nm) == 0.0:
+            return s, SINGULAR
+
+        # -- boom system: boom blocks plus every quadrant's Schur complement ---------------
         Sbs[:] = 0.0
         for b in range(n_booms):
-            Mb[:] = 0.0
-            Gb[:] = 0.0
-            Kb[:] = 0.0
-            _combine(Mb, cm[n_qc:], boom_mk, boom_weight[b])
-            _combine(Gb, cg[n_qc:], boom_g, boom_weight[b])
-            _combine(Kb, ck[n_qc:], boom_mk, boom_weight[b])
+            w = boom_weight[b]
             o = b * nb
             for i in range(nb):
                 acc = 0.0
                 for j in range(nb):
-                    acc += Kb[i, j] * q_star[o + j] + Gb[i, j] * v_star[o + j]
-                    Sbs[o + i, o + j] = Mb[i, j] + gdt * Gb[i, j] + bdt2 * Kb[i, j]
-                rhs[o + i] -= acc
-
-        # -- eliminate the membrane block D = S_mm (shared by all quadrants) ---------------
-        for i in range(nm):
-            for j in range(nm):
-                D[i, j] = Sl[n2 + i, n2 + j]
-        if lu_factor(D, piv_d) == 0.0:
-            return s, SINGULAR
-        for j in range(n2):
-            for i in range(nm):
-                col[i] = Sl[n2 + i, j]
-            lu_solve(D, piv_d, col)
-            for i in range(nm):
-                WT[j, i] = col[i]
-        # local Schur complement S_bb − S_bm D⁻¹ S_mb, lifted onto the boom system
-        for qd in range(n_quad):
+                    m_ij = 0.0
+                    g_ij = 0.0
+                    k_ij = 0.0
+                    for c in range(n_bc):
+                        m_ij += cm[n_qc + c] * w[c] * boom_mk[c, i, j]
+                        g_ij += cg[n_qc + c] * w[c] * boom_g[c, i, j]
+                        k_ij += ck[n_qc + c] * w[c] * boom_mk[c, i, j]
+                    acc += k_ij * q_star[o + j] + g_ij * v_star[o + j]
+                    Sbs[o + i, o + j] = m_ij + gdt * g_ij + bdt2 * k_ij
+                rb[o + i] = -acc
+        for c in range(n_quad):
             for i in range(n2):
-                gi = quad_dofs[qd, i]
+                gi = dofs[c, nm + i]
+                rb[gi] += A[nm + i, nt + c]
                 for j in range(n2):
-                    acc = Sl[i, j]
-                    for k in range(nm):
-                        acc -= Sl[i, n2 + k] * WT[j, k]
-                    Sbs[gi, quad_dofs[qd, j]] += acc
+                    Sbs[gi, dofs[c, nm + j]] += A[nm + i, nm + j]
         if lu_factor(Sbs, piv_b) == 0.0:
             return s, SINGULAR
-
-        # -- solve ---------------------------------------------------------------------------
-        for i in range(nbs):
-            rb[i] = rhs[i]
-        for qd in range(n_quad):
-            for k in range(nm):
-                ym[qd, k] = rhs[quad_dofs[qd, n2 + k]]
-            lu_solve(D, piv_d, ym[qd])
-            for i in range(n2):
-                acc = 0.0
-                for k in range(nm):
-                    acc += Sl[i, n2 + k] * ym[qd, k]
-                rb[quad_dofs[qd, i]] -= acc
         lu_solve(Sbs, piv_b, rb)
+
+        # -- back-substitution: U_11 x_m = y − U_12 x_b for every quadrant ------------------
         for i in range(nbs):
             a_new[i] = rb[i]
-        for qd in range(n_quad):
-            for k in range(nm):
-                acc = ym[qd, k]
+        for c in range(n_quad):
+            y = Y[c]
+            xb = Xb[c]
+            for j in range(n2):
+                xb[j] = rb[dofs[c, nm + j]]
+            for k in range(nm - 1, -1, -1):
+                u_12 = A[k, nm:nt]
+                u_11 = A[k, k + 1 : nm]
+                tail = y[k + 1 :]
+                acc = A[k, nt + c]
                 for j in range(n2):
-                    acc -= WT[j, k] * rb[quad_dofs[qd, j]]
-                a_new[quad_dofs[qd, n2 + k]] = acc
+                    acc -= u_12[j] * xb[j]
+                for j in range(u_11.shape[0]):
+                    acc -= u_11[j] * tail[j]
+                y[k] = acc / A[k, k]
+            for k in range(nm):
+                a_new[dofs[c, k]] = y[k]
 
         if not newmark_correct(q_star, v_star, a_new, dt, beta, gamma, q, v, a):
             return s, NON_FINITE

@@ -1,0 +1,393 @@
+"""Deployment and retraction time simulation (MODEL.md §7, §8.2) → :class:`xarray.Dataset`.
+
+:func:`simulate` integrates M_eq q̈ + G_eq q̇ + K_eq q = 0 along a prescribed profile L(t) with
+Newmark-β (default average acceleration, β = ¼, γ = ½) on the time-varying matrices. The hot
+loop is :func:`sailsim.kernels.newmark.newmark_sail` (an exact block elimination, equal to the
+dense direct solve to solver precision); ``method="dense"`` runs the dense LAPACK reference.
+The run is done in chunks of steps, so memory stays flat in the number of steps apart from the
+saved samples.
+
+The result holds q, q̇, L, L̇, boom-tip and free-edge deflections and the energies of MODEL.md
+§5: T = ½q̇ᵀMq̇ + q̇ᵀGq + ½qᵀK_Tq, V = ½qᵀK_Uq with M = M_M + M_B, G = G_M + G_B (not the
+skew parts), K_T = K_MT + K_BT and K_U = K_MU + K_BU.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .errors import SailsimError
+from .initial import InitialState, initial_state_from_config
+from .kernels import newmark as kernels
+from .model import CONSTANT_NAMES, SailModel
+from .profiles import Profile, profile_from_config
+
+Method = Literal["structured", "dense"]
+
+_EXPECTED_SLOTS = ("aa", "ab", "bb", "tension", "boom_mass", "boom_gyro", "boom_transport",
+                   "boom_preload", "boom_bending")  # fmt: skip
+_MEMBRANE_SLOTS = 4
+
+
+class SimulationError(SailsimError):
+    """The integration stopped (non-finite state or singular effective matrix). ``partial``
+    holds the samples saved up to then, with ``attrs["complete"] == 0``."""
+
+    def __init__(self, message: str, partial: xr.Dataset | None = None):
+        super().__init__(message)
+        self.partial = partial
+
+
+@dataclass(frozen=True)
+class SailKernelData:
+    """The local (per-quadrant, per-boom) constants that :func:`newmark_sail` combines."""
+
+    quad_mk: np.ndarray
+    quad_g: np.ndarray
+    boom_mk: np.ndarray
+    boom_g: np.ndarray
+    boom_weight: np.ndarray
+    quad_dofs: np.ndarray
+
+
+def sail_kernel_data(model: SailModel) -> SailKernelData:
+    """Unlifted constants of ``model``, checked to reproduce its lifted stack exactly."""
+    if tuple(CONSTANT_NAMES) != _EXPECTED_SLOTS:
+        raise RuntimeError(f"model.CONSTANT_NAMES changed to {CONSTANT_NAMES}; update simulate")
+    integrals = model.constants.integrals
+    mem, boom = integrals.membrane, integrals.boom
+    quad_mk = np.stack([mem.aa, mem.ab, mem.bb, mem.tension])
+    quad_g = quad_mk.copy()
+    quad_g[1] = mem.ab - mem.ab.T
+    boom_mk = np.stack([boom.mass, boom.gyro, boom.transport, boom.preload, boom.bending])
+    boom_g = boom_mk.copy()
+    boom_g[1] = boom.gyro - boom.gyro.T
+    layout, dofs = model.layout, model.dofs
+    nb = model.boom_modes
+    boom_weight = np.ones((len(layout.booms), boom_mk.shape[0]))
+    boom_weight[:, 3] = [layout.adjacent_quadrants(b) for b in layout.booms]
+    quad_dofs = np.stack([dofs.quadrant_dofs(i) for i in range(len(layout.quadrants))])
+    for i, b in enumerate(layout.booms):
+        if dofs.boom_slice(b) != slice(i * nb, (i + 1) * nb):
+            raise RuntimeError("newmark_sail expects boom b's dofs at b·n_B … (b + 1)·n_B − 1")
+    data = SailKernelData(quad_mk, quad_g, boom_mk, boom_g, boom_weight, quad_dofs.astype(np.int64))
+    # the structured kernel must see exactly the model's matrices: re-lift and compare
+    lifted = _lift(data, model.size)
+    for name, ref, got in (("stack", model.constants.stack, lifted[0]),
+                           ("gyroscopic", model.gyroscopic_constants(), lifted[1])):  # fmt: skip
+        scale = np.abs(ref).max(axis=(1, 2), keepdims=True) + 1e-300
+        if np.abs(got - ref).max() > 0 and (np.abs(got - ref) / scale).max() > 1e-13:
+            raise RuntimeError(f"local constants do not reproduce the model's {name} matrices")
+    return data
+
+
+def _lift(data: SailKernelData, n: int) -> tuple[np.ndarray, np.ndarray]:
+    out = np.zeros((2, data.quad_mk.shape[0] + data.boom_mk.shape[0], n, n))
+    nb = data.boom_mk.shape[1]
+    for k, (quad, boom) in enumerate(((data.quad_mk, data.boom_mk), (data.quad_g, data.boom_g))):
+        for idx in data.quad_dofs:
+            out[k, : quad.shape[0]][:, idx[:, None], idx[None, :]] += quad
+        for b in range(data.boom_weight.shape[0]):
+            s = slice(b * nb, (b + 1) * nb)
+            out[k, quad.shape[0] :, s, s] += data.boom_weight[b][:, None, None] * boom
+    return out[0], out[1]
+
+
+def coefficient_series(model: SailModel, length, rate, acceleration):
+    """:meth:`SailModel.coefficients` evaluated on arrays: (c_M, c_G, c_K), each (n, 9).
+
+    A vectorised copy of the scalar formula (MODEL.md §5, §7) for speed; the tests check it
+    against :meth:`SailModel.coefficients` at random points."""
+    p = model.params
+    L = np.asarray(length, dtype=float)
+    Ld = np.asarray(rate, dtype=float)
+    Ldd = np.asarray(acceleration, dtype=float)
+    if not (np.isfinite(L).all() and (L > 0).all()):
+        raise ValueError("boom length must be a finite positive number of metres")
+    rho, mu = p.boom_linear_density, p.membrane_areal_density
+    L0 = p.prestress_reference_length if p.prestress_reference_length is not None else L
+    pre = p.tip_prestress * p.boom_cross_section_area / L0 if p.boom_preload else 0.0 * L
+    z = np.zeros_like(L)
+    c_m = np.stack([mu * L * L, z, z, z, rho * L, z, z, z, z], axis=-1)
+    c_g = np.stack([2 * mu * L * Ld, mu * L * Ld, z, z, rho * Ld, rho * Ld, z, z, z], axis=-1)
+    c_k = np.stack(
+        [
+            z,
+            mu * (Ld * Ld + L * Ldd),
+            -mu * Ld * Ld,
+            p.tip_prestress * p.membrane_thickness * L / L0 + z,
+            z,
+            rho * Ldd,
+            -rho * Ld * Ld / L,
+            -pre + z,
+            p.boom_bending_stiffness / L**3,
+        ],
+        axis=-1,
+    )
+    return c_m, c_g, c_k
+
+
+def energies(model: SailModel, q, qdot, length, rate, acceleration):
+    """(T, V) of MODEL.md §5 for states q, q̇ (n_samples, n̄) at the given L, L̇, L̈."""
+    c_m, c_g, c_k = coefficient_series(model, length, rate, acceleration)
+    U = model.constants.stack
+    q = np.atleast_2d(q)
+    qdot = np.atleast_2d(qdot)
+    vv = np.einsum("si,cij,sj->sc", qdot, U, qdot)
+    vq = np.einsum("si,cij,sj->sc", qdot, U, q)
+    qq = np.einsum("si,cij,sj->sc", q, U, q)
+    i = {name: k for k, name in enumerate(CONSTANT_NAMES)}
+    # G_M + G_B = μLL̇ U_ab + ρL̇ U_g: the coefficients c_G gives their skew parts
+    gyro = c_g[:, i["ab"]] * vq[:, i["ab"]] + c_g[:, i["boom_gyro"]] * vq[:, i["boom_gyro"]]
+    # K_T = K_MT + K_BT enters K_eq with a minus sign
+    k_t = -(
+        c_k[:, i["bb"]] * qq[:, i["bb"]] + c_k[:, i["boom_transport"]] * qq[:, i["boom_transport"]]
+    )
+    k_u = sum(c_k[:, i[n]] * qq[:, i[n]] for n in ("tension", "boom_preload", "boom_bending"))
+    kinetic = 0.5 * np.sum(c_m * vv, axis=1) + gyro + 0.5 * k_t
+    potential = 0.5 * k_u
+    return kinetic, potential
+
+
+def _chunk_steps(output_every: int, target: int = 10_000) -> int:
+    return output_every * max(1, math.ceil(target / output_every))
+
+
+def simulate(
+    model: SailModel,
+    profile: Profile,
+    initial: InitialState | tuple[np.ndarray, np.ndarray],
+    *,
+    time_step: float = 1e-4,
+    duration: float | None = None,
+    output_every: int = 100,
+    beta: float = 0.25,
+    gamma: float = 0.5,
+    method: Method = "structured",
+    progress: Callable[[int], None] | None = None,
+    config_toml: str | None = None,
+) -> xr.Dataset:
+    """Integrate the sail along ``profile`` from ``initial`` (q̄(0), q̄̇(0)).
+
+    Parameters
+    ----------
+    time_step : Δt [s]
+    duration : simulated time [s]; default the profile's duration (the profile holds its
+        final length afterwards). The run ends at the last output instant ≤ duration.
+    output_every : save every N-th step (t = 0 is always saved)
+    beta, gamma : Newmark parameters (average acceleration ¼, ½ is unconditionally stable)
+    method : "structured" (fast exact block elimination) or "dense" (LAPACK reference)
+    progress : called with the number of steps done after each chunk
+    config_toml : the resolved configuration, stored as the ``config`` attribute
+
+    If ``model`` has no prestress reference length L0, L0 = L(0) (MODEL.md §2). Raises
+    :class:`SimulationError` (with the partial result) when the state becomes non-finite.
+    """
+    dt = _check_positive("time step", time_step, "s")
+    duration = profile.duration if duration is None else _check_positive("duration", duration, "s")
+    if not isinstance(output_every, (int, np.integer)) or output_every < 1:
+        raise SailsimError(f"output_every = {output_every!r} must be an integer >= 1")
+    if not (0 < beta <= 0.5 and 0.5 <= gamma <= 1.0):
+        raise SailsimError(f"Newmark beta = {beta}, gamma = {gamma}: need 0 < β ≤ ½ ≤ γ ≤ 1")
+    if method not in ("structured", "dense"):
+        raise SailsimError(f"method = {method!r}: expected 'structured' or 'dense'")
+    n_steps = int(math.floor(duration / dt * (1 + 1e-12)))
+    n_samples = n_steps // output_every
+    if n_samples < 1:
+        raise SailsimError(
+            f"duration {duration:g} s is shorter than one output interval "
+            f"({output_every} × {dt:g} s)"
+        )
+    n_steps = n_samples * output_every
+    if not isinstance(initial, InitialState):
+        initial = InitialState(*initial)
+    initial.check(model)
+    if model.params.prestress_reference_length is None:
+        model = model.with_parameters(prestress_reference_length=profile.initial_length)
+
+    n = model.size
+    q = initial.displacement.copy()
+    v = initial.velocity.copy()
+    L0, Ld0, Ldd0 = (float(x) for x in profile.evaluate(0.0))
+    M0, G0, K0 = model.matrices(L0, Ld0, Ldd0)
+    a = np.linalg.solve(M0, -(G0 @ v + K0 @ q))
+    out_q = np.empty((n_samples + 1, n))
+    out_v = np.empty((n_samples + 1, n))
+    out_q[0], out_v[0] = q, v
+
+    if method == "structured":
+        kd = sail_kernel_data(model)
+    else:
+        stack, stack_g = model.constants.stack, model.gyroscopic_constants()
+        no_force = np.zeros((0, n))
+
+    chunk = _chunk_steps(output_every)
+    done, saved, status = 0, 1, kernels.OK
+    while done < n_steps and status == kernels.OK:
+        m = min(chunk, n_steps - done)
+        t_next = (done + 1 + np.arange(m)) * dt
+        c_m, c_g, c_k = coefficient_series(model, *profile.evaluate(t_next))
+        k = m // output_every
+        view_q, view_v = out_q[saved : saved + k], out_v[saved : saved + k]
+        if method == "structured":
+            steps, status = kernels.newmark_sail(
+                kd.quad_mk, kd.quad_g, kd.boom_mk, kd.boom_g, kd.boom_weight, kd.quad_dofs,
+                c_m, c_g, c_k, dt, beta, gamma, q, v, a, output_every, view_q, view_v,
+            )  # fmt: skip
+        else:
+            steps, status = kernels.newmark_dense(
+                stack, stack_g, c_m, c_g, c_k, no_force, dt, beta, gamma, q, v, a,
+                output_every, view_q, view_v,
+            )  # fmt: skip
+        saved += steps // output_every
+        done += steps
+        if progress is not None:
+            progress(steps)
+
+    attrs = {
+        "time_step_s": dt,
+        "output_every": int(output_every),
+        "newmark_beta": float(beta),
+        "newmark_gamma": float(gamma),
+        "steps": int(done),
+        "solver": "block Schur elimination (exact)" if method == "structured" else "dense LAPACK",
+        "profile": profile.describe(),
+    }
+    ds = _dataset(model, profile, out_q[:saved], out_v[:saved], output_every * dt, attrs,
+                  config_toml)  # fmt: skip
+    if status != kernels.OK:
+        t_fail = (done + 1) * dt
+        L_fail = float(profile.evaluate(t_fail)[0])
+        what = "non-finite state" if status == kernels.NON_FINITE else "singular effective matrix"
+        message = (
+            f"integration stopped: {what} at t = {t_fail:.6g} s (L = {L_fail:.6g} m, step "
+            f"{done + 1}); try a smaller time step"
+        )
+        ds.attrs.update(complete=0, status=f"incomplete: {message}")
+        raise SimulationError(message, ds)
+    return ds
+
+
+def _check_positive(name: str, value, unit: str) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise SailsimError(f"{name} = {value!r} is not a number") from None
+    if not math.isfinite(value) or value <= 0:
+        raise SailsimError(f"{name} = {value!r} {unit} must be a finite number > 0")
+    return value
+
+
+_UNITS = {
+    "q": ("m", "generalized coordinates (boom p, membrane q)"),
+    "qdot": ("m s-1", "generalized velocities"),
+    "length": ("m", "boom length L"),
+    "rate": ("m s-1", "deployment rate dL/dt"),
+    "acceleration": ("m s-2", "deployment acceleration d2L/dt2"),
+    "tip_deflection": ("m", "boom tip deflection u(L)"),
+    "free_edge_midpoint_deflection": ("m", "membrane deflection at the free-edge midpoint"),
+    "kinetic_energy": ("J", "kinetic energy T = q'Mq'/2 + q'Gq + qK_Tq/2"),
+    "potential_energy": ("J", "potential energy V = qK_Uq/2"),
+    "energy": ("J", "total transverse energy T + V"),
+}
+
+
+def _dataset(model, profile, q, qdot, sample_dt, attrs, config_toml) -> xr.Dataset:
+    time = np.arange(q.shape[0]) * sample_dt
+    L, Ld, Ldd = profile.evaluate(time)
+    T, V = energies(model, q, qdot, L, Ld, Ldd)
+    layout = model.layout
+    data = {
+        "q": (("time", "dof"), q),
+        "qdot": (("time", "dof"), qdot),
+        "length": ("time", L),
+        "rate": ("time", Ld),
+        "acceleration": ("time", Ldd),
+        "tip_deflection": (("time", "boom"), q @ model.tip_operator().T),
+        "free_edge_midpoint_deflection": (
+            ("time", "quadrant"),
+            q @ model.free_edge_midpoint_operator().T,
+        ),
+        "kinetic_energy": ("time", T),
+        "potential_energy": ("time", V),
+        "energy": ("time", T + V),
+    }
+    ds = xr.Dataset(
+        {k: xr.Variable(d, np.asarray(v, dtype=float)) for k, (d, v) in data.items()},
+        coords={
+            "time": ("time", time),
+            "dof": ("dof", model.dof_labels()),
+            "boom": ("boom", list(layout.booms)),
+            "quadrant": ("quadrant", [qd.name for qd in layout.quadrants]),
+        },
+    )
+    for name, (unit, long_name) in _UNITS.items():
+        ds[name].attrs.update(units=unit, long_name=long_name)
+    ds["time"].attrs.update(units="s", long_name="time")
+    ds["dof"].attrs.update(long_name="generalized coordinate (p_boom[i], q_quadrant[j])")
+    p = model.params
+    ds.attrs.update(
+        title="sailsim deployment simulation",
+        sailsim_version=__version__,
+        complete=1,
+        status="complete",
+        **attrs,
+        boom_modes=model.boom_modes,
+        membrane_modes=model.membrane_modes,
+        membrane_basis=model.membrane_basis,
+        layout=layout.name,
+        boom_linear_density_kg_m=p.boom_linear_density,
+        boom_bending_stiffness_n_m2=p.boom_bending_stiffness,
+        boom_cross_section_area_m2=p.boom_cross_section_area,
+        membrane_areal_density_kg_m2=p.membrane_areal_density,
+        membrane_thickness_m=p.membrane_thickness,
+        tip_prestress_pa=p.tip_prestress,
+        prestress_reference_length_m=float(p.prestress_reference_length),
+        boom_preload=int(p.boom_preload),
+    )
+    if config_toml is not None:
+        ds.attrs["config"] = config_toml
+    return ds
+
+
+def model_from_config(conf, profile: Profile) -> SailModel:
+    """The config's model with L0 = L(0) unless ``model.prestress_reference_length_m`` is set."""
+    return conf.build_model(reference_length=profile.initial_length)
+
+
+def simulate_config(
+    conf,
+    *,
+    base_dir: str | Path | None = None,
+    method: Method = "structured",
+    progress: Callable[[int], None] | None = None,
+    model: SailModel | None = None,
+) -> xr.Dataset:
+    """Run the deployment a :class:`~sailsim.config.SailConfig` describes (its
+    ``[deployment]`` section); the resolved config is stored in ``attrs["config"]``.
+    ``model`` may pass a prebuilt model for the same config (to skip the quadrature)."""
+    dep = conf.deployment
+    profile = profile_from_config(dep.profile, base_dir)
+    model = model if model is not None else model_from_config(conf, profile)
+    initial = initial_state_from_config(model, dep)
+    return simulate(
+        model,
+        profile,
+        initial,
+        time_step=dep.time_step_s,
+        duration=dep.duration_s,
+        output_every=dep.output_every,
+        beta=dep.newmark_beta,
+        gamma=dep.newmark_gamma,
+        method=method,
+        progress=progress,
+        config_toml=conf.to_toml(),
+    )
