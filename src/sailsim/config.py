@@ -147,6 +147,8 @@ class InitialConfig(CoordinatesConfig):
 class DeploymentConfig(_Section):
     profile: ProfileConfig = Field(default_factory=CosineProfileConfig)
     time_step_s: PositiveFloat = 1e-4
+    # simulated time span; omitted = the profile's duration (the profile holds L1 afterwards)
+    duration_s: PositiveFloat | None = None
     output_every: PositiveInt = 100
     newmark_beta: Annotated[float, Field(gt=0, le=0.5, allow_inf_nan=False)] = 0.25
     newmark_gamma: Annotated[float, Field(ge=0.5, le=1.0, allow_inf_nan=False)] = 0.5
