@@ -206,8 +206,10 @@ def growth_rate(
 ) -> tuple[float, complex, float]:
     """(max Re λ, the eigenvalue attaining it, max |λ|) at one frozen point."""
     lam = frozen_eigenvalues(model, length, rate, prestress, membrane_density=membrane_density)
-    return float(lam.eigenvalues[0].real), complex(lam.eigenvalues[0]), float(
-        np.abs(lam.eigenvalues).max()
+    return (
+        float(lam.eigenvalues[0].real),
+        complex(lam.eigenvalues[0]),
+        float(np.abs(lam.eigenvalues).max()),
     )
 
 
@@ -225,9 +227,7 @@ def distinct_indices(eigenvalues: np.ndarray, count: int, rtol: float = 1e-7) ->
     for i, value in enumerate(lam):
         if value.imag < -REAL_RTOL * scale:
             continue
-        if any(
-            abs(value - lam[j]) <= rtol * max(abs(value), abs(lam[j]), 1e-300) for j in picked
-        ):
+        if any(abs(value - lam[j]) <= rtol * max(abs(value), abs(lam[j]), 1e-300) for j in picked):
             continue
         picked.append(i)
         if len(picked) == count:
@@ -238,23 +238,53 @@ def distinct_indices(eigenvalues: np.ndarray, count: int, rtol: float = 1e-7) ->
 # -- branch tracking ---------------------------------------------------------------------------
 
 
-def tracking_vectors(eigenvalues: np.ndarray, right: np.ndarray, mass: np.ndarray) -> np.ndarray:
-    """diag(R, R) x̃ with x̃ = [q̇/|λ|; q] the balanced right eigenvectors and M = RᵀR, scaled
-    to unit length: their Euclidean products are the M-weighted products of the module
-    docstring."""
+def tracking_vectors(
+    eigenvalues: np.ndarray,
+    right: np.ndarray,
+    mass: np.ndarray | None = None,
+    *,
+    mass_factor: np.ndarray | None = None,
+) -> np.ndarray:
+    """The branch signatures compared by the tracking, as one (n̄ + 1, 2n̄) array: row 0 the
+    phases e^{i arg λ}, rows 1… the mass-weighted mode shapes w = R q̂ / ‖R q̂‖ (M = RᵀR; give
+    ``mass`` or its upper Cholesky factor ``mass_factor``).
+
+    Since an eigenvector is x = [λ q̂; q̂], the balanced state of the module docstring is
+    x̃ = [e^{i arg λ} q̂; q̂] and, with w of unit length,
+    ⟨x̃_a, x̃_b⟩_M / 2 = (1 + e^{−i arg λ_a} e^{i arg λ_b}) / 2 · w_aᴴ w_b:
+    the overlap needs only the q̄ half (half the work)."""
     n = right.shape[0] // 2
-    r = scipy.linalg.cholesky(mass, lower=False, check_finite=False)
-    scale = np.maximum(np.abs(eigenvalues), 1e-300)
-    v = np.empty(right.shape, dtype=complex)
-    v[:n] = r @ (right[:n] / scale)
-    v[n:] = r @ right[n:]
-    return v / np.linalg.norm(v, axis=0)
+    r = mass_factor if mass_factor is not None else _mass_factor(mass)
+    w = r @ right[n:]
+    w /= np.linalg.norm(w, axis=0)
+    lam = np.asarray(eigenvalues)
+    mag = np.abs(lam)
+    phase = np.where(mag > 0, lam / np.where(mag > 0, mag, 1.0), 1.0)
+    return np.vstack([phase[None, :], w])
+
+
+def _mass_factor(mass: np.ndarray) -> np.ndarray:
+    return scipy.linalg.cholesky(mass, lower=False, check_finite=False)
+
+
+def branch_overlaps(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """|⟨x̃ᵢ, x̃ⱼ⟩_M| between the unit balanced states of two sets of branch signatures
+    (:func:`tracking_vectors`)."""
+    pa, wa = previous[0], previous[1:]
+    pb, wb = current[0], current[1:]
+    return 0.5 * np.abs(1.0 + pa.conj()[:, None] * pb[None, :]) * np.abs(wa.conj().T @ wb)
 
 
 def match_branches(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
-    """``perm`` with ``current[:, perm[i]]`` the continuation of ``previous[:, i]``: the
-    assignment maximising Σ |⟨previousᵢ, currentⱼ⟩| (vectors of unit length)."""
-    overlap = np.abs(previous.conj().T @ current)
+    """``perm`` with branch ``perm[i]`` of ``current`` the continuation of branch i of
+    ``previous`` (signatures from :func:`tracking_vectors`): the assignment maximising
+    Σ |⟨x̃ᵢ, x̃ⱼ⟩_M| (``scipy.optimize.linear_sum_assignment``)."""
+    overlap = branch_overlaps(previous, current)
+    best = np.argmax(overlap, axis=1)
+    if np.unique(best).size == best.size:
+        # every branch's best match is a different one: that permutation attains each row's
+        # maximum, so it is the optimal assignment (the common case, and much cheaper)
+        return best
     rows, cols = scipy.optimize.linear_sum_assignment(overlap, maximize=True)
     perm = np.empty_like(cols)
     perm[rows] = cols
@@ -267,8 +297,8 @@ class TrackedLine:
     vectors of the first and last points (same column order) allow stitching lines."""
 
     eigenvalues: np.ndarray  # (P, 2n̄)
-    first_vectors: np.ndarray  # (2n̄, 2n̄)
-    last_vectors: np.ndarray  # (2n̄, 2n̄)
+    first_vectors: np.ndarray  # (n̄ + 1, 2n̄) signatures, see tracking_vectors
+    last_vectors: np.ndarray  # (n̄ + 1, 2n̄)
 
 
 def track_line(model: SailModel, points: Sequence[tuple[float, float, float, float]]):
@@ -277,10 +307,14 @@ def track_line(model: SailModel, points: Sequence[tuple[float, float, float, flo
     part at the first point."""
     eigs: list[np.ndarray] = []
     first = previous = None
+    factors: dict[tuple[float, float], np.ndarray] = {}  # M depends on L and μ only
     for length, rate, prestress, density in points:
         fm = frozen_model(model, prestress, density)
         fe = frozen_eigenvalues(fm, length, rate, vectors="right")
-        vec = tracking_vectors(fe.eigenvalues, fe.right, fm.matrices(length, rate)[0])
+        key = (float(length), fm.params.membrane_areal_density)
+        if key not in factors:
+            factors[key] = _mass_factor(fm.matrices(length, rate).mass)
+        vec = tracking_vectors(fe.eigenvalues, fe.right, mass_factor=factors[key])
         lam = fe.eigenvalues
         if previous is not None:
             perm = match_branches(previous, vec)

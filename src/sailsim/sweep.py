@@ -112,11 +112,18 @@ class Runner:
         for f in futures_as_completed(futures):
             yield futures[f], f.result()
 
-    def map(self, fn: Callable, items: Sequence) -> list:
-        """Ordered ``[fn(item) for item in items]``."""
+    def map(self, fn: Callable, items: Sequence, progress: bool = False) -> list:
+        """Ordered ``[fn(item) for item in items]`` (a tqdm bar if ``progress``)."""
         out: list = [None] * len(items)
-        for i, value in self.unordered(fn, [(item,) for item in items]):
-            out[i] = value
+        bar = _progress_bar(len(items), progress, desc="points")
+        try:
+            for i, value in self.unordered(fn, [(item,) for item in items]):
+                out[i] = value
+                if bar is not None:
+                    bar.update(1)
+        finally:
+            if bar is not None:
+                bar.close()
         return out
 
 
@@ -140,7 +147,9 @@ def open_runner(executor: Any = "local", workers: int | None = None) -> Iterator
         import multiprocessing
 
         with single_threaded_blas_environment():
-            pool = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
+            pool = ProcessPoolExecutor(
+                max_workers=n, mp_context=multiprocessing.get_context("spawn")
+            )
             try:
                 yield Runner(pool, "futures")
             finally:
@@ -349,13 +358,12 @@ def _make_chunks(axes, others, track, chunk_size) -> list[_Chunk]:
     return chunks
 
 
-def _progress_bar(total: int, enabled: bool, initial: int = 0):
+def _progress_bar(total: int, enabled: bool, initial: int = 0, desc: str = "frozen eigenvalues"):
     if not enabled:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, initial=initial, unit="pt", desc="frozen eigenvalues",
-                dynamic_ncols=True)  # fmt: skip
+    return tqdm(total=total, initial=initial, unit="pt", desc=desc, dynamic_ncols=True)
 
 
 def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size) -> xr.Dataset:
@@ -371,7 +379,8 @@ def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size) -> xr.D
     # scalar (unswept) dimensions were carried as size-1 axes: drop them
     keep = [i for i, d in enumerate(internal[:-1]) if swept[d]]
     squeeze = tuple(i for i, d in enumerate(internal[:-1]) if not swept[d])
-    eig = eig.reshape(eig.shape) if not squeeze else np.squeeze(eig, axis=squeeze)
+    if squeeze:
+        eig = np.squeeze(eig, axis=squeeze)
     present = [internal[i] for i in keep] + ["branch"]
     ds = xr.Dataset(
         {
@@ -440,6 +449,13 @@ def distinct_branches(ds: xr.Dataset, count: int = 3, rtol: float = 1e-7) -> xr.
     return out.transpose(*[d for d in ds["eigenvalue_real"].dims if d != "branch"], "mode")
 
 
-def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
-    """Write with the h5netcdf engine (complex values are already split into real/imag)."""
-    ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=False)
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> str:
+    """Write ``ds`` (complex values already split into real/imag variables, so any NetCDF
+    engine can hold it) with the h5netcdf engine; where h5netcdf has no HDF5 writer (h5py
+    not installed) fall back to scipy's NetCDF3 writer. Returns the engine used."""
+    try:
+        ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=False)
+        return "h5netcdf"
+    except ImportError:
+        ds.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
+        return "scipy"

@@ -1,0 +1,387 @@
+"""``sailsim stability eigs|sweep|critical|boundary``: frozen-eigenvalue stability analysis
+(MODEL.md §8.3). Defaults come from the ``paper-stability`` preset."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from .. import config as cfg
+from ..errors import ConfigError, SailsimError
+from .app import app, atomic_path, echo_json, save_figure
+
+stability_app = typer.Typer(
+    help="Frozen-eigenvalue stability: eigenvalues, sweeps, critical prestress, boundary.",
+    no_args_is_help=True,
+)
+app.add_typer(stability_app, name="stability")
+
+PRESET_HELP = f"built-in preset: {', '.join(cfg.PRESETS)} (default paper-stability)"
+SWEEP_PARAMS = {"prestress": "prestress", "rate": "rate", "length": "length",
+                "membrane-density": "membrane_density"}  # fmt: skip
+
+
+# -- argument helpers --------------------------------------------------------------------------
+
+
+def _conf(config_file: Path | None, preset: str | None) -> cfg.SailConfig:
+    return cfg.resolve(config_file, preset, default_preset="paper-stability")
+
+
+def _case(conf: cfg.SailConfig, name: str | None) -> cfg.StabilityCaseConfig | None:
+    cases = conf.stability.cases
+    if name is None:
+        return cases[0] if cases else None
+    for case in cases:
+        if case.name == name:
+            return case
+    names = ", ".join(c.name for c in cases) or "(none)"
+    raise ConfigError(f"--case = {name!r}: no such case in stability.cases; available: {names}")
+
+
+def _float_list(option: str, text: str | None) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(f"{option} = {text!r}: expected comma-separated numbers") from None
+    if not values or not all(np.isfinite(values)):
+        raise ConfigError(f"{option} = {text!r}: expected finite comma-separated numbers")
+    return values
+
+
+def _range(option: str, text: str) -> np.ndarray:
+    parts = text.split(":")
+    try:
+        lo, hi, num = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise ConfigError(f"{option} = {text!r}: expected FROM:TO:NUM, e.g. 0.1:1.0:19") from None
+    if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo or lo < 0 or num < 2:
+        raise ConfigError(f"{option} = {text!r}: need 0 <= FROM < TO and NUM >= 2")
+    return np.linspace(lo, hi, num)
+
+
+def _positive(option: str, value: float | None) -> float | None:
+    if value is not None and not (np.isfinite(value) and value > 0):
+        raise ConfigError(f"{option} = {value!r}: must be a finite number > 0")
+    return value
+
+
+def _nonnegative(option: str, value: float | None) -> float | None:
+    if value is not None and not (np.isfinite(value) and value >= 0):
+        raise ConfigError(f"{option} = {value!r}: must be a finite number >= 0")
+    return value
+
+
+def _executor(conf: cfg.SailConfig, scheduler: str | None, workers: int | None):
+    address = scheduler or conf.stability.scheduler
+    if address is not None:
+        if "://" not in address:
+            raise ConfigError(f"--scheduler = {address!r}: expected an address like "
+                              "tcp://HOST:PORT")  # fmt: skip
+        return address
+    if workers is not None and workers < 1:
+        raise ConfigError(f"--workers = {workers}: must be >= 1")
+    return "serial" if workers == 1 else "local"
+
+
+def _show_progress(quiet: bool) -> bool:
+    return not quiet and sys.stderr.isatty()
+
+
+def _model(conf: cfg.SailConfig):
+    from ..stability import frozen_model
+
+    return frozen_model(conf.build_model())
+
+
+# -- eigs --------------------------------------------------------------------------------------
+
+
+@stability_app.command("eigs")
+def eigs_command(
+    config_file: Path | None = typer.Argument(None, help="TOML configuration file"),
+    preset: str | None = typer.Option(None, help=PRESET_HELP),
+    length: float | None = typer.Option(
+        None, help="frozen boom length L [m] (default: stability.critical.length_m)"
+    ),
+    rate: float | None = typer.Option(
+        None, help="constant deployment rate L̇ [m/s] (default: the case's first rate)"
+    ),
+    prestress: float | None = typer.Option(
+        None, help="tip prestress σ̄ [Pa] (default: membrane.tip_prestress_pa)"
+    ),
+    membrane_density: float | None = typer.Option(
+        None, help="membrane μ [kg/m²] (default: the case's)"
+    ),
+    case: str | None = typer.Option(None, help="stability case (light, heavy, …)"),
+    count: int = typer.Option(6, help="how many distinct eigenvalues to print"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+) -> None:
+    """Frozen eigenvalues at one (L, L̇, σ̄): the first COUNT distinct ones by descending real
+    part (one of each conjugate and degenerate pair)."""
+    from ..stability import GROWTH_RTOL, frozen_eigenvalues
+
+    conf = _conf(config_file, preset)
+    chosen = _case(conf, case)
+    if count < 1:
+        raise ConfigError(f"--count = {count}: must be >= 1")
+    L = _positive("--length", length) or conf.stability.critical.length_m
+    if rate is None:
+        rate = chosen.rates_m_s[0] if chosen else 0.0
+    if not np.isfinite(rate):
+        raise ConfigError(f"--rate = {rate!r}: must be a finite number")
+    sigma = _nonnegative("--prestress", prestress)
+    sigma = conf.membrane.tip_prestress_pa if sigma is None else sigma
+    mu = _positive("--membrane-density", membrane_density)
+    mu = mu or (chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2)
+    fe = frozen_eigenvalues(_model(conf), L, rate, sigma, membrane_density=mu)
+    picked = fe.distinct(count)
+    scale = float(np.abs(fe.eigenvalues).max())
+    stable = fe.growth_rate <= GROWTH_RTOL * scale
+    if as_json:
+        echo_json({
+            "length_m": L, "rate_m_s": rate, "prestress_pa": sigma,
+            "membrane_density_kg_m2": mu, "growth_rate_1_s": fe.growth_rate, "stable": stable,
+            "eigenvalues": [{"real": float(v.real), "imag": float(v.imag)} for v in picked],
+            "count_total": int(fe.eigenvalues.size),
+        })  # fmt: skip
+        return
+    typer.echo(
+        f"{conf.name}: L = {L:g} m, L̇ = {rate:g} m/s, σ̄ = {sigma:g} Pa, "
+        f"μ = {mu:g} kg/m², L0 = L, L̈ = 0; {fe.eigenvalues.size} eigenvalues"
+    )
+    typer.echo(f"{'#':>3}  {'Re λ [1/s]':>13}  {'Im λ [rad/s]':>13}  {'f [Hz]':>11}")
+    for i, v in enumerate(picked, 1):
+        typer.echo(f"{i:>3}  {v.real:13.5e}  {v.imag:13.6f}  {v.imag / (2 * np.pi):11.6f}")
+    verdict = "stable" if stable else "UNSTABLE"
+    typer.echo(f"max Re λ = {fe.growth_rate:.4e} 1/s: {verdict}")  # fmt: skip
+
+
+# -- sweep -------------------------------------------------------------------------------------
+
+
+@stability_app.command("sweep")
+def sweep_command(
+    config_file: Path | None = typer.Argument(None, help="TOML configuration file"),
+    preset: str | None = typer.Option(None, help=PRESET_HELP),
+    param: str = typer.Option(
+        "prestress", help="swept and tracked parameter: prestress, rate, length or membrane-density"
+    ),
+    from_: float | None = typer.Option(
+        None, "--from", help="first value of --param (default: stability.prestress.from_pa)"
+    ),
+    to: float | None = typer.Option(None, help="last value of --param"),
+    num: int | None = typer.Option(None, help="number of values of --param"),
+    rates: str | None = typer.Option(
+        None, help="rates [m/s], comma-separated (default: the case's)"
+    ),
+    lengths: str | None = typer.Option(
+        None, help="lengths [m], comma-separated (default: stability.lengths_m)"
+    ),
+    prestress: str | None = typer.Option(
+        None, help="prestresses [Pa], comma-separated, when --param is not prestress"
+    ),
+    membrane_density: str | None = typer.Option(
+        None, help="membrane μ [kg/m²], comma-separated (default: the case's)"
+    ),
+    case: str | None = typer.Option(None, help="stability case giving μ and the rates"),
+    out: Path | None = typer.Option(None, help="write the sweep to FILE.nc (h5netcdf)"),
+    plot: Path | None = typer.Option(None, help="draw the eigenvalue figure to FILE.png"),
+    scheduler: str | None = typer.Option(None, help="Dask scheduler, tcp://HOST:PORT"),
+    workers: int | None = typer.Option(
+        None, help="local worker processes (default: every core; 1 = in this process)"
+    ),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+) -> None:
+    """Frozen eigenvalues over a grid, branches tracked along --param (Figs. 5–6)."""
+    from ..sweep import store_path_for, sweep, write_netcdf
+
+    conf = _conf(config_file, preset)
+    chosen = _case(conf, case)
+    if param not in SWEEP_PARAMS:
+        raise ConfigError(f"--param = {param!r}: expected one of {', '.join(SWEEP_PARAMS)}")
+    name = SWEEP_PARAMS[param]
+    rng = conf.stability.prestress
+    if name == "prestress":
+        lo = rng.from_pa if from_ is None else from_
+        hi = rng.to_pa if to is None else to
+        n = rng.num if num is None else num
+    else:
+        if from_ is None or to is None or num is None:
+            raise ConfigError(f"--param {param} needs --from, --to and --num")
+        lo, hi, n = from_, to, num
+    if not (np.isfinite(lo) and np.isfinite(hi)) or hi < lo or n < 1:
+        raise ConfigError(f"--from/--to/--num = {lo}/{hi}/{n}: need finite FROM <= TO and "
+                          "NUM >= 1")  # fmt: skip
+    values = {
+        "rate": _float_list("--rates", rates) or (chosen.rates_m_s if chosen else [0.0]),
+        "length": _float_list("--lengths", lengths) or conf.stability.lengths_m,
+        "prestress": _float_list("--prestress", prestress) or [conf.membrane.tip_prestress_pa],
+        "membrane_density": _float_list("--membrane-density", membrane_density)
+        or [chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2],
+    }
+    option = {"rate": rates, "length": lengths, "prestress": prestress,
+              "membrane_density": membrane_density}[name]  # fmt: skip
+    if option is not None:
+        raise ConfigError(
+            f"--param {param} is swept by --from/--to/--num; drop "
+            f"--{param.replace('_', '-')}{'s' if name in ('rate', 'length') else ''}"
+        )
+    values[name] = list(np.linspace(lo, hi, n))
+    kw = {k: (v if k == name or len(v) > 1 else v[0]) for k, v in values.items()}
+    store = store_path_for(out) if out is not None else None
+    if out is not None and not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise SailsimError(f"--out = {str(out)!r}: directory {str(out.parent)!r} does not exist")
+    try:
+        ds = sweep(_model(conf), **kw, track=name, executor=_executor(conf, scheduler, workers),
+                   workers=workers, store=store, progress=_show_progress(quiet))  # fmt: skip
+    except ValueError as exc:
+        raise SailsimError(str(exc)) from None
+    ds.attrs["config"] = conf.to_toml()
+    if out is not None:
+        with atomic_path(out) as tmp:
+            write_netcdf(ds, tmp)
+        from ..sweep import SweepStore
+
+        SweepStore(store).remove()
+        typer.echo(f"sweep written to {out}")
+    if plot is not None:
+        from ..plotting.stability import plot_eigenvalue_sweep
+
+        if name != "prestress":
+            raise SailsimError("--plot draws eigenvalues against prestress: use --param "
+                               "prestress")  # fmt: skip
+        save_figure(plot_eigenvalue_sweep(ds, conf.stability.distinct_eigenvalues), plot)
+        typer.echo(f"figure written to {plot}")
+    growth = ds["growth_rate"]
+    unstable = int((growth > 0).sum())
+    typer.echo(f"{growth.size} points, {unstable} with max Re λ > 0; max Re λ over the grid "
+               f"= {float(growth.max()):.4e} 1/s")  # fmt: skip
+
+
+# -- critical ----------------------------------------------------------------------------------
+
+
+@stability_app.command("critical")
+def critical_command(
+    config_file: Path | None = typer.Argument(None, help="TOML configuration file"),
+    preset: str | None = typer.Option(None, help=PRESET_HELP),
+    length: float | None = typer.Option(
+        None, help="frozen boom length L [m] (default: stability.critical.length_m)"
+    ),
+    rate: float | None = typer.Option(
+        None, help="constant rate L̇ [m/s] (default: the case's last rate)"
+    ),
+    membrane_density: float | None = typer.Option(None, help="membrane μ [kg/m²]"),
+    case: str | None = typer.Option(None, help="stability case (light, heavy, …)"),
+    from_: float | None = typer.Option(
+        None, "--from", help="search from [Pa] (default stability.critical.from_pa)"
+    ),
+    to: float | None = typer.Option(None, help="search to [Pa]"),
+    num: int | None = typer.Option(None, help="bracketing grid points"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+) -> None:
+    """Critical tip prestress: the largest σ̄ below which some eigenvalue has Re λ > 0."""
+    conf = _conf(config_file, preset)
+    chosen = _case(conf, case)
+    crit = conf.stability.critical
+    L = _positive("--length", length) or crit.length_m
+    if rate is None:
+        rate = chosen.rates_m_s[-1] if chosen else 0.0
+    if not np.isfinite(rate):
+        raise ConfigError(f"--rate = {rate!r}: must be a finite number")
+    mu = _positive("--membrane-density", membrane_density)
+    mu = mu or (chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2)
+    lo = crit.from_pa if from_ is None else _nonnegative("--from", from_)
+    hi = crit.to_pa if to is None else _positive("--to", to)
+    n = crit.num if num is None else num
+    if hi <= lo or n < 2:
+        raise ConfigError(f"--from/--to/--num = {lo}/{hi}/{n}: need FROM < TO and NUM >= 2")
+    # one pinned worker process: multi-threaded BLAS on 160 × 160 problems is several times
+    # slower than one thread on a busy machine, and this process's BLAS is already loaded
+    from ..stability import _critical_prestress_task
+    from ..sweep import open_runner
+
+    with open_runner("local", workers=1) as runner:
+        task = (_model(conf), L, rate, mu, (lo, hi), n, crit.tolerance_pa)
+        (d,) = runner.map(_critical_prestress_task, [task])
+    if as_json:
+        echo_json({
+            "critical_prestress_pa": d["critical_prestress_pa"], "kind": d["kind"],
+            "frequency_rad_s": d["frequency_rad_s"], "length_m": L, "rate_m_s": rate,
+            "membrane_density_kg_m2": mu, "status": d["status"],
+            "search_range_pa": [lo, hi], "tolerance_pa": crit.tolerance_pa,
+        })  # fmt: skip
+        return
+    head = f"L = {L:g} m, L̇ = {rate:g} m/s, μ = {mu:g} kg/m² (L0 = L, L̈ = 0)"
+    if d["status"] == "crossing":
+        typer.echo(f"{head}: critical prestress {d['critical_prestress_pa']:.1f} Pa ({d['kind']}"
+                   + (f" at {d['frequency_rad_s']:.5f} rad/s" if d["kind"] == "flutter"
+                      else "") + "); unstable below, stable above")  # fmt: skip
+    elif d["status"] == "stable":
+        typer.echo(f"{head}: no instability for {lo:g}-{hi:g} Pa (critical_prestress_pa: null)")
+    else:
+        typer.echo(f"{head}: unstable across {lo:g}-{hi:g} Pa; the critical prestress lies "
+                   f"above {hi:g} Pa (critical_prestress_pa: null)")  # fmt: skip
+
+
+# -- boundary ----------------------------------------------------------------------------------
+
+
+@stability_app.command("boundary")
+def boundary_command(
+    config_file: Path | None = typer.Argument(None, help="TOML configuration file"),
+    preset: str | None = typer.Option(None, help=PRESET_HELP),
+    rates: str | None = typer.Option(None, help="FROM:TO:NUM [m/s] (default: stability.boundary)"),
+    length: float | None = typer.Option(None, help="frozen boom length L [m]"),
+    membrane_density: float | None = typer.Option(None, help="membrane μ [kg/m²]"),
+    case: str | None = typer.Option(None, help="stability case giving μ"),
+    out: Path | None = typer.Option(None, help="write the boundary to FILE.nc"),
+    plot: Path | None = typer.Option(None, help="draw the boundary to FILE.png"),
+    scheduler: str | None = typer.Option(None, help="Dask scheduler, tcp://HOST:PORT"),
+    workers: int | None = typer.Option(None, help="local worker processes (1 = in this process)"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+) -> None:
+    """Stability boundary: critical prestress against rate, stable and unstable regions."""
+    from ..stability import stability_boundary
+    from ..sweep import open_runner, write_netcdf
+
+    conf = _conf(config_file, preset)
+    chosen = _case(conf, case)
+    crit, b = conf.stability.critical, conf.stability.boundary
+    grid = _range("--rates", rates) if rates else np.linspace(b.from_m_s, b.to_m_s, b.num)
+    L = _positive("--length", length) or crit.length_m
+    mu = _positive("--membrane-density", membrane_density)
+    mu = mu or (chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2)
+    with open_runner(_executor(conf, scheduler, workers), workers) as runner:
+        ds = stability_boundary(
+            _model(conf), L, grid, membrane_density=mu, search=(crit.from_pa, crit.to_pa),
+            num=crit.num, tolerance=crit.tolerance_pa,
+            map_function=lambda fn, items: runner.map(fn, list(items),
+                                                      progress=_show_progress(quiet)),
+        )  # fmt: skip
+    ds.attrs["config"] = conf.to_toml()
+    if out is not None:
+        with atomic_path(out) as tmp:
+            write_netcdf(ds, tmp)
+        typer.echo(f"boundary written to {out}")
+    if plot is not None:
+        from ..plotting.stability import plot_boundary
+
+        save_figure(plot_boundary(ds), plot)
+        typer.echo(f"figure written to {plot}")
+    typer.echo(f"{'rate [m/s]':>10}  {'σ̄_c [Pa]':>10}  {'kind':>10}  {'ω [rad/s]':>10}")
+    for r, s, k, f, st in zip(ds["rate"].values, ds["critical_prestress"].values,
+                              ds["kind"].values, ds["frequency"].values, ds["status"].values,
+                              strict=True):  # fmt: skip
+        sc = f"{s:10.1f}" if np.isfinite(s) else f"{'—':>10}"
+        kind = k if st == "crossing" else f"{st}"
+        fr = f"{f:10.5f}" if np.isfinite(f) else f"{'':>10}"
+        typer.echo(f"{r:10.4f}  {sc}  {kind:>10}  {fr}")

@@ -1,0 +1,114 @@
+"""Figs. 5–6 of the paper: frozen eigenvalues against tip prestress, and the stability
+boundary σ̄_c(L̇) with its stable and unstable regions (MODEL.md §8.3, §9)."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+
+from ..sweep import distinct_branches
+from .common import style
+
+LENGTH_STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)))
+MODE_COLORS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02")
+
+
+def plot_eigenvalue_sweep(ds: xr.Dataset, count: int = 3, title: str | None = None):
+    """Re λ (top row) and |Im λ| (bottom row) of the first ``count`` distinct tracked
+    eigenvalues against prestress: one panel column per rate, one line style per length, one
+    colour per eigenvalue; the zero line of Re λ is drawn and positive real parts shaded.
+
+    ``ds`` is a :func:`sailsim.sweep.sweep` result tracked along ``prestress``."""
+    if ds.attrs.get("tracked_dimension") != "prestress":
+        raise ValueError("the eigenvalue figure needs a sweep tracked along prestress")
+    picks = distinct_branches(ds, count)
+    for extra in ("membrane_density",):
+        if extra in picks.dims:
+            picks = picks.isel({extra: 0})
+    rates = np.atleast_1d(picks["rate"].values)
+    lengths = np.atleast_1d(picks["length"].values)
+    sigma = picks["prestress"].values
+    with style():
+        fig, axes = plt.subplots(2, rates.size, figsize=(2.9 * rates.size + 0.6, 5.0),
+                                 sharex=True, squeeze=False, layout="constrained")  # fmt: skip
+        for c, rate in enumerate(rates):
+            col = picks.sel(rate=rate) if "rate" in picks.dims else picks
+            ax_re, ax_im = axes[0, c], axes[1, c]
+            for j, length in enumerate(lengths):
+                line = col.sel(length=length) if "length" in col.dims else col
+                for m in range(count):
+                    kw = dict(color=MODE_COLORS[m % len(MODE_COLORS)],
+                              ls=LENGTH_STYLES[j % len(LENGTH_STYLES)], lw=1.1)  # fmt: skip
+                    ax_re.plot(sigma, line["distinct_real"].isel(mode=m), **kw)
+                    ax_im.plot(sigma, np.abs(line["distinct_imag"].isel(mode=m)), **kw)
+            ax_re.axhline(0.0, color="k", lw=0.8, zorder=0)
+            lo, hi = ax_re.get_ylim()
+            if hi > 0:
+                ax_re.axhspan(0, hi, color="#d62728", alpha=0.08, lw=0, zorder=-1)
+                ax_re.text(0.98, 0.97, "Re λ > 0: unstable", transform=ax_re.transAxes,
+                           ha="right", va="top", fontsize=7, color="#a01010")  # fmt: skip
+            ax_re.set_ylim(lo, hi)
+            ax_im.set_ylim(bottom=0)
+            ax_re.set_title(f"L̇ = {rate:g} m/s")
+            ax_im.set_xlabel("tip prestress σ̄ [Pa]")
+            for ax in (ax_re, ax_im):
+                ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))
+                ax.tick_params(length=2)
+                ax.grid(alpha=0.25, lw=0.5)
+        axes[0, 0].set_ylabel("Re λ [1/s]")
+        axes[1, 0].set_ylabel("|Im λ| [rad/s]")
+        handles = [
+            plt.Line2D(
+                [],
+                [],
+                color="0.25",
+                ls=LENGTH_STYLES[j % len(LENGTH_STYLES)],
+                label=f"L = {length:g} m",
+            )
+            for j, length in enumerate(lengths)
+        ]
+        handles += [plt.Line2D([], [], color=MODE_COLORS[m % len(MODE_COLORS)],
+                               label=f"λ{m + 1}") for m in range(count)]  # fmt: skip
+        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles),
+                   frameon=False)  # fmt: skip
+        mu = float(np.atleast_1d(ds["membrane_density"].values)[0])
+        fig.suptitle(title or f"First {count} distinct frozen eigenvalues, μ = {mu:g} kg/m², "
+                     "L0 = L, L̈ = 0 (branches tracked along σ̄)")  # fmt: skip
+    return fig
+
+
+def plot_boundary(ds: xr.Dataset, title: str | None = None):
+    """The critical prestress σ̄_c against rate (a :func:`sailsim.stability.stability_boundary`
+    result), with the unstable region (σ̄ < σ̄_c) and the stable one shaded. Rates where the
+    search range held no crossing are shaded by their status over the whole range."""
+    rate = ds["rate"].values
+    crit = ds["critical_prestress"].values
+    status = ds["status"].values.astype(str)
+    lo, hi = float(ds.attrs["search_from_pa"]), float(ds.attrs["search_to_pa"])
+    # where no crossing was found the boundary is at the edge of the searched range
+    edge = np.where(status == "stable", lo, np.where(status == "unstable", hi, crit))
+    with style():
+        fig, ax = plt.subplots(figsize=(5.2, 3.6), layout="constrained")
+        ax.fill_between(
+            rate, lo, edge, color="#d62728", alpha=0.18, lw=0, label="unstable (some Re λ > 0)"
+        )
+        ax.fill_between(rate, edge, hi, color="#1f77b4", alpha=0.12, lw=0,
+                        label="stable (all Re λ ≤ 0)")  # fmt: skip
+        ax.plot(
+            rate, crit, "k-", marker="o", ms=3, lw=1.2, label=r"critical prestress $\bar{\sigma}_c$"
+        )
+        divergence = ds["kind"].values.astype(str) == "divergence"
+        if divergence.any():
+            ax.plot(rate[divergence], crit[divergence], "s", color="k", mfc="w", ms=4,
+                    label="divergence crossing")  # fmt: skip
+        ax.set_xlim(rate.min(), rate.max())
+        ax.set_ylim(lo, hi)
+        ax.set_xlabel("deployment rate L̇ [m/s]")
+        ax.set_ylabel("tip prestress σ̄ [Pa]")
+        ax.grid(alpha=0.25, lw=0.5)
+        ax.legend(loc="upper left", frameon=False)
+        L = float(ds["length"].values)
+        mu = float(ds["membrane_density"].values)
+        ax.set_title(title or f"Frozen stability boundary, L = {L:g} m, μ = {mu:g} kg/m², L0 = L")
+    return fig
