@@ -275,19 +275,31 @@ def branch_overlaps(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     return 0.5 * np.abs(1.0 + pa.conj()[:, None] * pb[None, :]) * np.abs(wa.conj().T @ wb)
 
 
-def match_branches(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+def match_branches(
+    previous: np.ndarray, current: np.ndarray, previous_eigenvalues: np.ndarray | None = None
+) -> np.ndarray:
     """``perm`` with branch ``perm[i]`` of ``current`` the continuation of branch i of
     ``previous`` (signatures from :func:`tracking_vectors`): the assignment maximising
-    Σ |⟨x̃ᵢ, x̃ⱼ⟩_M| (``scipy.optimize.linear_sum_assignment``)."""
+    Σ |⟨x̃ᵢ, x̃ⱼ⟩_M| (``scipy.optimize.linear_sum_assignment``).
+
+    Exact ties occur where a real pair splits into a complex pair (a real vector overlaps a
+    vector and its conjugate equally). They are broken in a canonical order — the rows sorted
+    by ``previous_eigenvalues`` (descending real part), the columns as given — so that the
+    result does not depend on how the branches happened to be numbered."""
     overlap = branch_overlaps(previous, current)
     best = np.argmax(overlap, axis=1)
     if np.unique(best).size == best.size:
         # every branch's best match is a different one: that permutation attains each row's
         # maximum, so it is the optimal assignment (the common case, and much cheaper)
         return best
-    rows, cols = scipy.optimize.linear_sum_assignment(overlap, maximize=True)
+    order = (
+        descending_real_order(previous_eigenvalues)
+        if previous_eigenvalues is not None
+        else np.arange(overlap.shape[0])
+    )
+    rows, cols = scipy.optimize.linear_sum_assignment(overlap[order], maximize=True)
     perm = np.empty_like(cols)
-    perm[rows] = cols
+    perm[order[rows]] = cols
     return perm
 
 
@@ -317,7 +329,7 @@ def track_line(model: SailModel, points: Sequence[tuple[float, float, float, flo
         vec = tracking_vectors(fe.eigenvalues, fe.right, mass_factor=factors[key])
         lam = fe.eigenvalues
         if previous is not None:
-            perm = match_branches(previous, vec)
+            perm = match_branches(previous, vec, eigs[-1])
             lam, vec = lam[perm], vec[:, perm]
         else:
             first = vec
@@ -333,7 +345,7 @@ def stitch_lines(parts: Sequence[TrackedLine]) -> np.ndarray:
     out = [parts[0].eigenvalues]
     order = np.arange(parts[0].eigenvalues.shape[1])  # global branch -> column of this piece
     for prev, cur in zip(parts[:-1], parts[1:], strict=True):
-        step = match_branches(prev.last_vectors, cur.first_vectors)
+        step = match_branches(prev.last_vectors, cur.first_vectors, prev.eigenvalues[-1])
         order = step[order]
         out.append(cur.eigenvalues[:, order])
     return np.concatenate(out, axis=0)

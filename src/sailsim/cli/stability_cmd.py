@@ -343,6 +343,11 @@ def boundary_command(
     length: float | None = typer.Option(None, help="frozen boom length L [m]"),
     membrane_density: float | None = typer.Option(None, help="membrane μ [kg/m²]"),
     case: str | None = typer.Option(None, help="stability case giving μ"),
+    from_: float | None = typer.Option(
+        None, "--from", help="prestress search from [Pa] (default stability.critical.from_pa)"
+    ),
+    to: float | None = typer.Option(None, help="prestress search to [Pa]"),
+    num: int | None = typer.Option(None, help="prestress bracketing grid points"),
     out: Path | None = typer.Option(None, help="write the boundary to FILE.nc"),
     plot: Path | None = typer.Option(None, help="draw the boundary to FILE.png"),
     scheduler: str | None = typer.Option(None, help="Dask scheduler, tcp://HOST:PORT"),
@@ -360,10 +365,15 @@ def boundary_command(
     L = _positive("--length", length) or crit.length_m
     mu = _positive("--membrane-density", membrane_density)
     mu = mu or (chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2)
+    lo = crit.from_pa if from_ is None else _nonnegative("--from", from_)
+    hi = crit.to_pa if to is None else _positive("--to", to)
+    n = crit.num if num is None else num
+    if hi <= lo or n < 2:
+        raise ConfigError(f"--from/--to/--num = {lo}/{hi}/{n}: need FROM < TO and NUM >= 2")
     with open_runner(_executor(conf, scheduler, workers), workers) as runner:
         ds = stability_boundary(
-            _model(conf), L, grid, membrane_density=mu, search=(crit.from_pa, crit.to_pa),
-            num=crit.num, tolerance=crit.tolerance_pa,
+            _model(conf), L, grid, membrane_density=mu, search=(lo, hi),
+            num=n, tolerance=crit.tolerance_pa,
             map_function=lambda fn, items: runner.map(fn, list(items),
                                                       progress=_show_progress(quiet)),
         )  # fmt: skip
