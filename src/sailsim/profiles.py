@@ -91,7 +91,7 @@ class Profile:
 
     def describe(self) -> str:
         return (
-            f"{self.kind}: L {self.initial_length:g} m -> {self.final_length:g} m "
+            f"{self.kind}: L {self.initial_length:g} m → {self.final_length:g} m "
             f"over {self.duration:g} s"
         )
 

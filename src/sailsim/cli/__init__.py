@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import config_cmd, modes_cmd, reproduce_cmd, stability_cmd  # noqa: F401  (commands)
+from . import config_cmd, modes_cmd, reproduce_cmd, simulate_cmd, stability_cmd  # noqa: F401
 from .app import app, run_cli
 
 

@@ -1,0 +1,104 @@
+"""``sailsim simulate``: deployment/retraction time simulation to NetCDF, with figures."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import typer
+
+from .. import config as cfg
+from .app import app, save_figure
+
+
+@app.command("simulate")
+def simulate_command(
+    config_file: Path | None = typer.Argument(None, help="TOML configuration file"),
+    preset: str | None = typer.Option(None, help=f"built-in preset: {', '.join(cfg.PRESETS)}"),
+    membrane_density: float | None = typer.Option(
+        None, "--membrane-density", metavar="KG_M2", help="membrane areal density μ [kg/m²]"
+    ),
+    dt: float | None = typer.Option(None, "--dt", metavar="S", help="time step Δt [s]"),
+    duration: float | None = typer.Option(
+        None, metavar="S", help="simulated time [s] (default: the profile's duration)"
+    ),
+    output_every: int | None = typer.Option(
+        None, "--output-every", metavar="N", help="save every N-th step"
+    ),
+    out: Path = typer.Option(..., "--out", help="result file (NetCDF, .nc)"),
+    plot: Path | None = typer.Option(None, help="boom tip deflection histories to FILE.png"),
+    snapshots: Path | None = typer.Option(None, help="deflected sail at six instants, FILE.png"),
+    animate: Path | None = typer.Option(None, help="animation to FILE.gif (or .mp4 with ffmpeg)"),
+    quiet: bool = typer.Option(False, "--quiet", help="no progress bar or summary"),
+) -> None:
+    """Simulate the deployment of the sail (default preset: paper-deployment)."""
+    from ..profiles import profile_from_config
+    from ..results import write_result
+    from ..simulate import SimulationError, model_from_config, simulate_config
+
+    conf = cfg.resolve(
+        config_file,
+        preset,
+        {
+            "membrane.areal_density_kg_m2": membrane_density,
+            "deployment.time_step_s": dt,
+            "deployment.duration_s": duration,
+            "deployment.output_every": output_every,
+        },
+        default_preset="paper-deployment",
+    )
+    base_dir = config_file.parent if config_file is not None else None
+    profile = profile_from_config(conf.deployment.profile, base_dir)
+    model = model_from_config(conf, profile)
+    span = conf.deployment.duration_s or profile.duration
+    n_steps = int(span / conf.deployment.time_step_s)
+
+    bar = None
+    progress = None
+    if not quiet and sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_steps, unit="step", unit_scale=True, delay=1.0, leave=False,
+                   desc="simulate", file=sys.stderr)  # fmt: skip
+        progress = bar.update
+    start = time.perf_counter()
+    try:
+        ds = simulate_config(conf, base_dir=base_dir, progress=progress, model=model)
+    except SimulationError as exc:
+        if exc.partial is not None:
+            write_result(exc.partial, out)
+            raise SimulationError(f"{exc} (partial result written to {out})") from None
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    elapsed = time.perf_counter() - start
+    write_result(ds, out)
+    if plot is not None:
+        from ..plotting.simulation import plot_tip_histories
+
+        save_figure(plot_tip_histories(ds), plot)
+    if snapshots is not None:
+        from ..plotting.simulation import plot_snapshots
+
+        save_figure(plot_snapshots(model, ds, exaggeration=conf.deployment.exaggeration), snapshots)
+    if animate is not None:
+        from ..animation import animate as write_animation
+
+        write_animation(model, ds, animate, exaggeration=conf.deployment.exaggeration)
+    if quiet:
+        return
+    tips = abs(ds.tip_deflection).max("time")
+    typer.echo(
+        f"{conf.name}: {ds.attrs['profile']}, μ = {conf.membrane.areal_density_kg_m2:g} kg/m², "
+        f"Δt = {ds.attrs['time_step_s']:g} s, {ds.attrs['steps']} steps in {elapsed:.2f} s"
+    )
+    typer.echo(
+        "peak |tip deflection| [m]: "
+        + ", ".join(f"{b} {float(tips.sel(boom=b)):.4g}" for b in ds.boom.values)
+    )
+    e = ds.energy.values
+    typer.echo(f"energy T + V: {e[0]:.6g} J at t = 0, {e[-1]:.6g} J at t = {ds.time[-1]:.4g} s")
+    written = [str(out)] + [str(p) for p in (plot, snapshots, animate) if p is not None]
+    typer.echo("wrote " + ", ".join(written))

@@ -1,0 +1,234 @@
+"""Figures of a deployment simulation: boom-tip histories (the paper's Fig. 4), snapshots of
+the deflected sail (Fig. 3) and the energy history (MODEL.md §5, §9).
+
+Snapshot and animation frames draw w = p_firstᵀΨ(x̂) + p_secondᵀΨ(ŷ) + qᵀΦ(x̂, ŷ) on a
+triangular mesh of every quadrant, with the out-of-plane deflection multiplied by a stated
+exaggeration factor (the colour scale shows the true deflection).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+from matplotlib import cm as mpl_cm
+from matplotlib.colors import Normalize
+
+from ..basis import cantilever_modes
+from ..model import SailModel
+from .common import BOOM_COLORS, style
+
+CMAP = "RdBu_r"
+
+
+@dataclass(frozen=True)
+class SailMesh:
+    """Precomputed shape-function values on a triangular mesh of every quadrant."""
+
+    hat: np.ndarray  # (n_quadrants, n_points, 2) global direction-weighted hat coordinates
+    values: list[np.ndarray]  # per quadrant (n_points, ñ): [Ψ(x̂), Ψ(ŷ), Φ(x̂, ŷ)]
+    dofs: list[np.ndarray]  # per quadrant system dofs of the local vector
+    triangles: np.ndarray  # (n_triangles, 3) indices into the concatenated points
+    boom_s: np.ndarray  # (n_s,) points along a boom in (0, 1)
+    boom_psi: np.ndarray  # (n_B, n_s)
+    boom_dirs: dict[str, np.ndarray]
+    boom_dofs: dict[str, slice]
+
+
+def sail_mesh(model: SailModel, divisions: int = 24) -> SailMesh:
+    """A structured triangular mesh with ``divisions`` intervals along each boom edge."""
+    layout, dofs = model.layout, model.dofs
+    k = divisions
+    pts, index = [], {}
+    for i in range(k + 1):
+        for j in range(k + 1 - i):
+            index[(i, j)] = len(pts)
+            pts.append((i / k, j / k))
+    pts = np.array(pts)
+    tris = []
+    for i in range(k):
+        for j in range(k - i):
+            tris.append((index[(i, j)], index[(i + 1, j)], index[(i, j + 1)]))
+            if i + j + 1 < k:
+                tris.append((index[(i + 1, j)], index[(i + 1, j + 1)], index[(i, j + 1)]))
+    tris = np.array(tris)
+    nb = model.boom_modes
+    basis = model.constants.integrals.membrane_basis
+    xs, ys = pts[:, 0], pts[:, 1]
+    local = np.vstack(
+        [
+            cantilever_modes(nb, xs, derivatives=0)[0],
+            cantilever_modes(nb, ys, derivatives=0)[0],
+            basis.evaluate(xs, ys)[0],
+        ]
+    ).T
+    hat, values, qdofs, all_tris = [], [], [], []
+    for i, quad in enumerate(layout.quadrants):
+        e1, e2 = layout.boom_direction(quad.first_boom), layout.boom_direction(quad.second_boom)
+        hat.append(xs[:, None] * e1 + ys[:, None] * e2)
+        values.append(local)
+        qdofs.append(dofs.quadrant_dofs(i))
+        all_tris.append(tris + i * len(pts))
+    s = np.linspace(0.0, 1.0, 41)
+    return SailMesh(
+        hat=np.array(hat),
+        values=values,
+        dofs=qdofs,
+        triangles=np.vstack(all_tris),
+        boom_s=s,
+        boom_psi=cantilever_modes(nb, s, derivatives=0)[0],
+        boom_dirs={b: layout.boom_direction(b) for b in layout.booms},
+        boom_dofs={b: dofs.boom_slice(b) for b in layout.booms},
+    )
+
+
+def sail_surface(mesh: SailMesh, qbar: np.ndarray, length: float):
+    """(X, Y, w) at the mesh points for the system state ``qbar`` at boom length ``length``."""
+    xy = mesh.hat.reshape(-1, 2) * length
+    w = np.concatenate([vals @ qbar[d] for vals, d in zip(mesh.values, mesh.dofs, strict=True)])
+    return xy[:, 0], xy[:, 1], w
+
+
+def draw_sail_3d(ax, mesh: SailMesh, qbar, length, exaggeration, w_scale, extent):
+    """One deflected sail on a 3-D axis: surface coloured by the true w, booms as lines."""
+    x, y, w = sail_surface(mesh, np.asarray(qbar), length)
+    z = exaggeration * w
+    norm = Normalize(-w_scale, w_scale)
+    colors = matplotlib.colormaps[CMAP](norm(w[mesh.triangles].mean(axis=1)))
+    surf = ax.plot_trisurf(x, y, z, triangles=mesh.triangles, linewidth=0.0,
+                           antialiased=False, shade=False)  # fmt: skip
+    surf.set_facecolor(colors)
+    for b, e in mesh.boom_dirs.items():
+        u = qbar[mesh.boom_dofs[b]] @ mesh.boom_psi
+        r = mesh.boom_s * length
+        ax.plot(r * e[0], r * e[1], exaggeration * u, color="k", lw=1.6, zorder=5)
+        tip = (r[-1] + 0.09 * extent) * e
+        ax.text(tip[0], tip[1], exaggeration * u[-1], b, fontsize=8, fontweight="bold",
+                ha="center", va="center")  # fmt: skip
+    ax.set_xlim(-extent, extent)
+    ax.set_ylim(-extent, extent)
+    zlim = exaggeration * w_scale * 1.05
+    ax.set_zlim(-zlim, zlim)
+    ax.set_box_aspect((1, 1, 0.5))
+    ax.view_init(elev=28, azim=-60)
+    ax.set_axis_off()
+    # reference: the square of side 2·extent at z = 0 (dotted), so that growth is visible
+    e = extent
+    ax.plot([-e, e, e, -e, -e], [-e, -e, e, e, -e], [0, 0, 0, 0, 0], color="0.6", lw=0.5,
+            ls=":")  # fmt: skip
+    return norm
+
+
+def _peak_deflection(model: SailModel, ds: xr.Dataset, mesh: SailMesh, times) -> float:
+    peak = float(np.abs(ds.tip_deflection).max())
+    for t in times:
+        s = ds.sel(time=t)
+        peak = max(peak, float(np.abs(sail_surface(mesh, s.q.values, float(s.length))[2]).max()))
+    return peak if peak > 0 else 1.0
+
+
+def plot_snapshots(
+    model: SailModel,
+    ds: xr.Dataset,
+    times: Sequence[float] | None = None,
+    exaggeration: float = 20.0,
+    divisions: int = 20,
+):
+    """The deflected sail at several instants (the paper's Fig. 3). Default instants: six,
+    evenly spaced over the run. Deflection ×``exaggeration`` (stated on the figure)."""
+    t = ds.time.values
+    if times is None:
+        times = np.linspace(t[0], t[-1], 6)
+    times = [float(t[np.argmin(np.abs(t - x))]) for x in times]
+    mesh = sail_mesh(model, divisions)
+    w_scale = _peak_deflection(model, ds, mesh, times)
+    extent = 1.08 * float(ds.length.max())
+    cols = 3 if len(times) > 4 else len(times)
+    rows = int(np.ceil(len(times) / cols))
+    with style():
+        fig = plt.figure(figsize=(2.45 * cols + 0.9, 2.35 * rows + 0.5))
+        norm = None
+        for i, ti in enumerate(times):
+            ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
+            s = ds.sel(time=ti)
+            norm = draw_sail_3d(ax, mesh, s.q.values, float(s.length), exaggeration, w_scale,
+                                extent)  # fmt: skip
+            ax.set_title(f"t = {ti:.3g} s, L = {float(s.length):.2f} m", fontsize=8, pad=-2)
+        fig.subplots_adjust(left=0.0, right=0.86, bottom=0.02, top=0.9, wspace=0.02, hspace=0.08)
+        cax = fig.add_axes([0.89, 0.2, 0.018, 0.6])
+        sm = mpl_cm.ScalarMappable(norm=norm, cmap=CMAP)
+        fig.colorbar(sm, cax=cax, label="deflection w [m]")
+        fig.suptitle(
+            f"{ds.attrs.get('profile', 'deployment')} — out-of-plane deflection "
+            f"exaggerated ×{exaggeration:g}",
+            fontsize=9,
+        )
+    return fig
+
+
+def plot_tip_histories(ds: xr.Dataset, booms: Sequence[str] | None = None):
+    """Tip deflection u(L, t) of each boom, one panel per boom (own scale), with L(t)."""
+    booms = list(booms or ds.boom.values.tolist())
+    t = ds.time.values
+    with style():
+        fig, axes = plt.subplots(len(booms), 1, figsize=(6.3, 1.35 * len(booms) + 0.6),
+                                 sharex=True, layout="constrained", squeeze=False)  # fmt: skip
+        for ax, b in zip(axes[:, 0], booms, strict=True):
+            u = ds.tip_deflection.sel(boom=b).values
+            scale, unit = (1e3, "mm") if np.abs(u).max() < 0.05 else (1.0, "m")
+            ax.plot(t, u * scale, color=BOOM_COLORS.get(b, "k"), lw=0.9)
+            ax.set_ylabel(f"boom {b}\ntip [{unit}]")
+            ax.axhline(0.0, color="0.6", lw=0.5)
+            ax.grid(True, lw=0.3, alpha=0.5)
+        ax2 = axes[0, 0].twinx()
+        ax2.plot(t, ds.length.values, color="0.45", lw=0.9, ls="--")
+        ax2.set_ylabel("L [m] (dashed)", color="0.35")
+        axes[-1, 0].set_xlabel("time t [s]")
+        axes[-1, 0].set_xlim(t[0], t[-1])
+        fig.suptitle(f"Boom tip deflections — {ds.attrs.get('profile', '')}", fontsize=9)
+    return fig
+
+
+def plot_tip_comparison(runs: Mapping[str, xr.Dataset], boom: str = "c"):
+    """One boom's tip deflection for several runs (the paper's Fig. 4c: light vs heavy)."""
+    styles = ["-", "--", "-.", ":"]
+    colors = ["#1f4e79", "#c55a11", "#548235", "#7030a0"]
+    with style():
+        fig, ax = plt.subplots(figsize=(6.3, 2.6), layout="constrained")
+        for i, (label, ds) in enumerate(runs.items()):
+            u = ds.tip_deflection.sel(boom=boom).values * 1e3
+            peak = np.abs(u).max()
+            ax.plot(ds.time.values, u, styles[i % 4], color=colors[i % 4], lw=1.0,
+                    label=f"{label} (peak |u| = {peak:.3g} mm)")  # fmt: skip
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(f"boom {boom} tip deflection [mm]")
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax.legend(loc="upper left", frameon=False)
+        ax.set_xlim(min(float(d.time[0]) for d in runs.values()),
+                    max(float(d.time[-1]) for d in runs.values()))  # fmt: skip
+    return fig
+
+
+def plot_energy(ds: xr.Dataset):
+    """Kinetic, potential and total transverse energy (MODEL.md §5) against time, with L(t)."""
+    t = ds.time.values
+    with style():
+        fig, ax = plt.subplots(figsize=(6.3, 2.8), layout="constrained")
+        ax.plot(t, ds.kinetic_energy.values, color="#c55a11", lw=0.7, label="kinetic T")
+        ax.plot(t, ds.potential_energy.values, color="#548235", lw=0.7, label="potential V")
+        ax.plot(t, ds.energy.values, color="k", lw=1.4, label="total T + V")
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel("energy [J]")
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax2 = ax.twinx()
+        ax2.plot(t, ds.length.values, color="0.45", lw=0.9, ls="--", label="L(t)")
+        ax2.set_ylabel("boom length L [m] (dashed)", color="0.35")
+        ax.legend(loc="center right", frameon=True, framealpha=0.9)
+        ax.set_xlim(t[0], t[-1])
+        fig.suptitle(f"Transverse vibration energy — {ds.attrs.get('profile', '')}", fontsize=9)
+    return fig
