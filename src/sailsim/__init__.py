@@ -1,5 +1,10 @@
-"""sailsim: deployment dynamics of solar sails (quasi-modal boom–membrane model)."""
+"""sailsim: deployment dynamics of solar sails (quasi-modal boom–membrane model).
 
+The public names below are imported lazily, so that ``import sailsim.cli`` can configure the
+process (BLAS threads) before NumPy is loaded.
+"""
+
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
 try:
@@ -7,23 +12,35 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+unknown"
 
-from .config import SailConfig, load, load_preset, resolve
-from .layout import FULL_SAIL, SINGLE_QUADRANT, Layout
-from .modal import ModalResult, modes
-from .model import SailModel
-from .params import SailParameters
+_EXPORTS = {
+    "FULL_SAIL": "layout",
+    "SINGLE_QUADRANT": "layout",
+    "Layout": "layout",
+    "ModalResult": "modal",
+    "modes": "modal",
+    "SailConfig": "config",
+    "load": "config",
+    "load_preset": "config",
+    "resolve": "config",
+    "SailModel": "model",
+    "SailParameters": "params",
+    "simulate": "simulate",
+    "simulate_config": "simulate",
+    "frozen_eigenvalues": "stability",
+    "critical_prestress": "stability",
+    "critical_rate": "stability",
+    "stability_boundary": "stability",
+    "sweep": "sweep",
+}
 
-__all__ = [
-    "FULL_SAIL",
-    "SINGLE_QUADRANT",
-    "Layout",
-    "ModalResult",
-    "SailConfig",
-    "SailModel",
-    "SailParameters",
-    "__version__",
-    "load",
-    "load_preset",
-    "modes",
-    "resolve",
-]
+__all__ = ["__version__", *_EXPORTS]
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+    raise AttributeError(f"module 'sailsim' has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
-from . import config_cmd, modes_cmd, reproduce_cmd, simulate_cmd, stability_cmd  # noqa: F401
-from .app import app, run_cli
+import os
+
+# The model's matrices are small (≤ 160 × 160): threaded BLAS only adds overhead and, on a
+# busy machine, oversubscription (measured 10.6 s vs 2.2 s for `stability critical` on 2
+# cores). Must run before NumPy is imported; a user's explicit setting wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+from . import config_cmd, modes_cmd, reproduce_cmd, simulate_cmd, stability_cmd  # noqa: E402, F401
+from .app import app, run_cli  # noqa: E402
 
 
 def main() -> None:
