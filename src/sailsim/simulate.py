@@ -141,9 +141,17 @@ def energies(model: SailModel, q, qdot, length, rate, acceleration):
     U = model.constants.stack
     q = np.atleast_2d(q)
     qdot = np.atleast_2d(qdot)
-    vv = np.einsum("si,cij,sj->sc", qdot, U, qdot)
-    vq = np.einsum("si,cij,sj->sc", qdot, U, q)
-    qq = np.einsum("si,cij,sj->sc", q, U, q)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverging partial run
+        return _energies(c_m, c_g, c_k, U, q, qdot)
+
+
+def _energies(c_m, c_g, c_k, U, q, qdot):
+    Ut = np.ascontiguousarray(U.transpose(0, 2, 1))
+    Uq = q @ Ut  # (9, samples, n̄): row s is (U_c q_s)ᵀ, batched BLAS
+    Uv = qdot @ Ut
+    vv = (Uv * qdot).sum(axis=-1).T
+    vq = (Uq * qdot).sum(axis=-1).T
+    qq = (Uq * q).sum(axis=-1).T
     i = {name: k for k, name in enumerate(CONSTANT_NAMES)}
     # G_M + G_B = μLL̇ U_ab + ρL̇ U_g: the coefficients c_G gives their skew parts
     gyro = c_g[:, i["ab"]] * vq[:, i["ab"]] + c_g[:, i["boom_gyro"]] * vq[:, i["boom_gyro"]]
