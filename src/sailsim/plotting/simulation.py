@@ -150,7 +150,7 @@ def plot_snapshots(
     cols = 3 if len(times) > 4 else len(times)
     rows = int(np.ceil(len(times) / cols))
     with style():
-        fig = plt.figure(figsize=(2.45 * cols + 0.9, 2.35 * rows + 0.5))
+        fig = plt.figure(figsize=(2.45 * cols + 0.9, 1.95 * rows + 0.45))
         norm = None
         for i, ti in enumerate(times):
             ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
@@ -158,7 +158,7 @@ def plot_snapshots(
             norm = draw_sail_3d(ax, mesh, s.q.values, float(s.length), exaggeration, w_scale,
                                 extent)  # fmt: skip
             ax.set_title(f"t = {ti:.3g} s, L = {float(s.length):.2f} m", fontsize=8, pad=-2)
-        fig.subplots_adjust(left=0.0, right=0.86, bottom=0.02, top=0.9, wspace=0.02, hspace=0.08)
+        fig.subplots_adjust(left=0.0, right=0.86, bottom=0.0, top=0.9, wspace=0.0, hspace=0.0)
         cax = fig.add_axes([0.89, 0.2, 0.018, 0.6])
         sm = mpl_cm.ScalarMappable(norm=norm, cmap=CMAP)
         fig.colorbar(sm, cax=cax, label="deflection w [m]")
@@ -228,7 +228,7 @@ def plot_energy(ds: xr.Dataset):
         ax2 = ax.twinx()
         ax2.plot(t, ds.length.values, color="0.45", lw=0.9, ls="--", label="L(t)")
         ax2.set_ylabel("boom length L [m] (dashed)", color="0.35")
-        ax.legend(loc="center right", frameon=True, framealpha=0.9)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3, frameon=False)
         ax.set_xlim(t[0], t[-1])
         fig.suptitle(f"Transverse vibration energy — {ds.attrs.get('profile', '')}", fontsize=9)
     return fig
