@@ -2,10 +2,13 @@
 
 1. One frozen solve of the paper's 160 × 160 first-order system (matrices, LU of M,
    eigenvalues) against one ``scipy.linalg.eigvals`` of a random 160 × 160 matrix, in the same
-   run. Target: ratio ≤ 1.5.
+   run. Target: ratio ≤ 1.5. Both the default (cyclic-symmetry reduced: three 40 × 40
+   problems) and the dense path are timed, without and with right eigenvectors, and the
+   dense/symmetric ratio printed.
 2. The Fig. 5 sweep (4 lengths × 3 rates × 81 prestresses = 972 solves, eigenvectors and
    branch tracking included) on a local process pool using every core against one worker.
-   Targets: ≤ 8 s on this machine's two cores and ≥ 1.7× faster than one core.
+   Targets: ≤ 8 s on this machine's two cores and ≥ 1.7× faster than one core. Each run's
+   time is printed (min and spread reported): the machine is shared.
 
 Run:  .venv/bin/python benchmarks/bench_stability.py [--repeat 3]
 
@@ -56,10 +59,23 @@ def main() -> None:
     random = rng.standard_normal((2 * model.size, 2 * model.size))
     number = 20
     t_ref = best_of(lambda: scipy.linalg.eigvals(random), args.repeat * 3, number)
-    t_solve = best_of(lambda: frozen_eigenvalues(model, 100.0, 0.5, 300.0), args.repeat * 3,
-                      number)  # fmt: skip
+    times = {}
+    for method in ("symmetric", "dense"):
+        for vectors in (None, "right"):
+            times[method, vectors] = best_of(
+                lambda m=method, v=vectors: frozen_eigenvalues(
+                    model, 100.0, 0.5, 300.0, method=m, vectors=v
+                ),
+                args.repeat * 3,
+                number,
+            )
+    t_solve = times["symmetric", None]
     print(f"[1] one frozen solve {t_solve * 1e3:7.2f} ms | scipy.linalg.eigvals(random 160²) "
           f"{t_ref * 1e3:7.2f} ms | ratio {t_solve / t_ref:.2f} (target <= 1.5)")  # fmt: skip
+    for vectors, what in ((None, "eigenvalues"), ("right", "with right eigenvectors")):
+        ts, td = times["symmetric", vectors], times["dense", vectors]
+        print(f"    {what:>23}: symmetric {ts * 1e3:6.2f} ms, dense {td * 1e3:6.2f} ms, "
+              f"dense/symmetric {td / ts:5.2f}")  # fmt: skip
 
     st = conf.stability
     case = st.cases[0]
@@ -80,10 +96,12 @@ def main() -> None:
         t_one.append(time.perf_counter() - t)
         assert np.array_equal(many["eigenvalue_real"].values, one["eigenvalue_real"].values)
     tm, to = min(t_many), min(t_one)
-    print(f"[2] Fig. 5 sweep, {points} solves with tracking: {args.workers} workers "
-          f"{tm:6.2f} s (target <= 8 s), 1 worker {to:6.2f} s, speed-up {to / tm:.2f}x "
-          f"(target >= 1.7x); all runs: {', '.join(f'{x:.2f}' for x in t_many)} s vs "
-          f"{', '.join(f'{x:.2f}' for x in t_one)} s")  # fmt: skip
+    print(f"[2] Fig. 5 sweep ({many.attrs['solver']}), {points} solves with tracking: "
+          f"{args.workers} workers {tm:6.2f} s (target <= 8 s), 1 worker {to:6.2f} s, "
+          f"speed-up {to / tm:.2f}x (target >= 1.7x); all runs: "
+          f"{', '.join(f'{x:.2f}' for x in t_many)} s vs "
+          f"{', '.join(f'{x:.2f}' for x in t_one)} s; spread (max - min) "
+          f"{max(t_many) - tm:.2f} s / {max(t_one) - to:.2f} s")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -36,6 +36,30 @@ full sail's symmetric pairs) have an arbitrary basis at every point; they are ma
 pair, and which twin is which does not change the eigenvalues. Where a conjugate pair meets
 on the real axis (an exceptional point, where the frequency vanishes) the two vectors
 coalesce and no continuity criterion can tell them apart.
+
+Cyclic symmetry (``method="symmetric"``, the default for the full sail through "auto").
+The full sail is invariant under the 90° rotation that maps boom a→b→c→d→a and quadrant
+ab→bc→cd→da: every quadrant uses the same local integrals and every boom the same boom
+integrals with the same preload (two adjacent quadrants each). In the *sector* ordering
+[p_a, q_ab | p_b, q_bc | p_c, q_cd | p_d, q_da] (sector s = boom s and the quadrant that
+starts at it, n_s = n_B + n_M coordinates) every constant matrix — hence M, G and K — is
+block circulant: block (s, t) = C_{(t−s) mod 4}. The unitary block DFT
+q_s = ½ Σ_k ω^{ks} u_k (ω = i) block-diagonalises it,
+
+    Q(λ) = λ²M + λG + K  ≅  diag(Q_0, Q_1, Q_2, Q_3),   Q_k = Σ_d ω^{kd} C_d(λ),
+
+so the 2n̄ eigenvalues are the union of those of four 2n_s first-order problems
+(40 × 40 for the paper's model instead of 160 × 160). Q_0 and Q_2 are real; Q_3 = conj(Q_1),
+so its eigenvalues and vectors are the conjugates of Q_1's and only k = 0, 1, 2 are solved.
+A mode of class k is the travelling pattern q_s = ½ ω^{ks} u (the rotation multiplies it by
+ω^{−k}); the full eigenvectors come back by this inverse DFT. The DFT is unitary and
+block-diagonalises M too, so the mass-weighted overlaps used by the tracking are the same
+computed from u with M_k, and exactly zero between classes: branches are tracked within each
+class (the Fourier index k is kept as the branch's ``symmetry_class``), and two classes can
+never be confused where their eigenvalues cross. Applicability is read from the layout
+(four booms 90° apart, quadrant s spanning booms s and s+1) and the circulant structure is
+verified numerically, to 1e-12 relative, once per model; otherwise "auto" falls back to the
+dense 2n̄ × 2n̄ problem ("dense"), which stays available for cross-checking.
 """
 
 from __future__ import annotations
@@ -46,18 +70,22 @@ from typing import Literal
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 
 from .model import SailModel
 
 Form = Literal["standard", "pencil"]
 Vectors = Literal["right", "both"] | None
+Method = Literal["auto", "dense", "symmetric"]
 
 #: An eigenvalue counts as growing when Re λ > GROWTH_RTOL · max|λ| (at L̇ = 0 the exact
 #: spectrum is purely imaginary and rounding leaves |Re λ| ~ 1e-16 · max|λ|).
 GROWTH_RTOL = 1e-9
 #: An eigenvalue counts as real (a divergence) when |Im λ| ≤ REAL_RTOL · max|λ|.
 REAL_RTOL = 1e-9
+#: Largest relative deviation from block-circulant structure accepted for the symmetric path.
+CIRCULANT_RTOL = 1e-12
+#: ``symmetry_class`` of a branch solved without the symmetry reduction.
+NO_CLASS = -1
 
 
 # -- the frozen problem ------------------------------------------------------------------------
@@ -80,7 +108,7 @@ def first_order_matrix(mass: np.ndarray, gyroscopic: np.ndarray, stiffness: np.n
     """A = [[−M⁻¹G, −M⁻¹K], [I, 0]] (MODEL.md §8.3) acting on x = [q̇; q]."""
     n = mass.shape[0]
     lu = scipy.linalg.lu_factor(mass, check_finite=False)
-    a = np.zeros((2 * n, 2 * n))
+    a = np.zeros((2 * n, 2 * n), dtype=np.result_type(mass, gyroscopic, stiffness))
     a[:n, :n] = -scipy.linalg.lu_solve(lu, gyroscopic, check_finite=False)
     a[:n, n:] = -scipy.linalg.lu_solve(lu, stiffness, check_finite=False)
     a[n:, :n] = np.eye(n)
@@ -90,19 +118,223 @@ def first_order_matrix(mass: np.ndarray, gyroscopic: np.ndarray, stiffness: np.n
 def first_order_pencil(mass: np.ndarray, gyroscopic: np.ndarray, stiffness: np.ndarray):
     """(E, F) of E ẋ + F x = 0 with E = [[M, 0], [0, M]], F = [[G, K], [−M, 0]]."""
     n = mass.shape[0]
-    e = np.zeros((2 * n, 2 * n))
+    dtype = np.result_type(mass, gyroscopic, stiffness)
+    e = np.zeros((2 * n, 2 * n), dtype=dtype)
     e[:n, :n] = mass
     e[n:, n:] = mass
-    f = np.zeros((2 * n, 2 * n))
+    f = np.zeros((2 * n, 2 * n), dtype=dtype)
     f[:n, :n] = gyroscopic
     f[:n, n:] = stiffness
     f[n:, :n] = -mass
     return e, f
 
 
-def descending_real_order(eigenvalues: np.ndarray) -> np.ndarray:
-    """Indices sorting ``eigenvalues`` by descending real part, ties by descending imag."""
-    return np.lexsort((-eigenvalues.imag, -eigenvalues.real))
+# -- cyclic (C4) symmetry ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CyclicReduction:
+    """The block DFT of a cyclically symmetric layout (module docstring, "Cyclic symmetry").
+
+    ``sectors[s]`` are the system indices of sector s (boom s, then the quadrant starting at
+    it); ``stack[k]`` and ``gyro_stack[k]`` (k = 0, 1, 2) the Fourier blocks Σ_d ω^{kd} C_d
+    of the nine constants of :attr:`SailModel.constants` and of
+    :meth:`SailModel.gyroscopic_constants` (real arrays for k = 0 and 2), so that
+    M_k = Σ c_M[i] stack[k][i] with :meth:`SailModel.coefficients`' weights."""
+
+    order: int
+    sectors: np.ndarray  # (order, n_s) int
+    stack: tuple[np.ndarray, ...]  # per k: (9, n_s, n_s)
+    gyro_stack: tuple[np.ndarray, ...]
+    deviation: float  # largest relative deviation from block-circulant structure found
+
+    @property
+    def sector_size(self) -> int:
+        return self.sectors.shape[1]
+
+    @property
+    def solved_classes(self) -> tuple[int, ...]:
+        """The Fourier indices solved; the others are conjugates (k ↔ order − k)."""
+        return tuple(range(self.order // 2 + 1))
+
+    def blocks(self, model: SailModel, length: float, rate: float):
+        """[(M_k, G_k, K_k) for k in :attr:`solved_classes`] at L̈ = 0."""
+        c_m, c_g, c_k = model.coefficients(length, rate, 0.0)
+        return [
+            (np.tensordot(c_m, u, axes=1), np.tensordot(c_g, g, axes=1),
+             np.tensordot(c_k, u, axes=1))
+            for u, g in zip(self.stack, self.gyro_stack, strict=True)
+        ]  # fmt: skip
+
+    def expand(self, k: int, vectors: np.ndarray) -> np.ndarray:
+        """Inverse DFT of class-k block vectors on [u̇; u] (2n_s, m) to system vectors on
+        [q̇; q] (2n̄, m): q_s = ω^{ks} u / √order (unitary: norms are kept)."""
+        n_s, order = self.sector_size, self.order
+        n = order * n_s
+        phase = _roots(order, k) / np.sqrt(order)
+        out = np.zeros((2 * n, vectors.shape[1]), dtype=complex)
+        for half in (0, 1):
+            u = vectors[half * n_s : (half + 1) * n_s]
+            rows = self.sectors + half * n
+            out[rows.ravel()] = (phase[:, None, None] * u[None, :, :]).reshape(n, -1)
+        return out
+
+
+def cyclic_layout_sectors(model: SailModel) -> np.ndarray | None:
+    """Sector index sets if the layout has the full sail's 4-fold rotational symmetry: four
+    booms at 90° steps and quadrant s spanning booms s and s + 1 (in that order); else None."""
+    layout = model.layout
+    nb = len(layout.booms)
+    if nb != 4 or len(layout.quadrants) != nb:
+        return None
+    angles = np.asarray(layout.boom_angles_deg, dtype=float)
+    steps = np.mod(np.diff(np.r_[angles, angles[0] + 360.0]), 360.0)
+    if not np.allclose(steps, 360.0 / nb, rtol=0, atol=1e-9):
+        return None
+    for s, quad in enumerate(layout.quadrants):
+        if (quad.first_boom, quad.second_boom) != (layout.booms[s], layout.booms[(s + 1) % nb]):
+            return None
+    dofs = model.dofs
+    return np.array([
+        np.r_[np.arange(dofs.boom_slice(b).start, dofs.boom_slice(b).stop),
+              np.arange(dofs.quadrant_slice(s).start, dofs.quadrant_slice(s).stop)]
+        for s, b in enumerate(layout.booms)
+    ])  # fmt: skip
+
+
+def _roots(order: int, k: int) -> np.ndarray:
+    """ω^{ks} for s = 0 … order − 1, ω = e^{2πi/order}, with exact 0 and ±1 parts."""
+    w = np.exp(2j * np.pi * k * np.arange(order) / order)
+    re, im = w.real.round(15), w.imag.round(15)
+    return re + 1j * im
+
+
+def _fourier_blocks(matrices: np.ndarray, sectors: np.ndarray) -> tuple[list, float]:
+    """Fourier blocks of a stack of (…, n̄, n̄) matrices and their relative deviation from
+    block-circulant structure (max over the stack of max|A_st − C_(t−s)| / max|A|)."""
+    order = sectors.shape[0]
+    blocks = np.stack([
+        np.stack([matrices[:, sectors[s][:, None], sectors[t][None, :]] for t in range(order)])
+        for s in range(order)
+    ])  # (s, t, 9, n_s, n_s)  # fmt: skip
+    first_row = blocks[0]
+    deviation = 0.0
+    scale = np.abs(matrices).max(axis=(1, 2))
+    scale = np.where(scale > 0, scale, 1.0)
+    for s in range(order):
+        for t in range(order):
+            diff = np.abs(blocks[s, t] - first_row[(t - s) % order]).max(axis=(1, 2)) / scale
+            deviation = max(deviation, float(diff.max()))
+    out = []
+    for k in range(order // 2 + 1):
+        f = np.tensordot(_roots(order, k), first_row, axes=1)
+        if 2 * k % order == 0:  # ω^{kd} = ±1: a real block
+            f = np.ascontiguousarray(f.real)
+        out.append(f)
+    return out, deviation
+
+
+_REDUCTIONS: dict[int, tuple[object, CyclicReduction | None]] = {}
+
+
+def cyclic_reduction(model: SailModel) -> CyclicReduction | None:
+    """The model's :class:`CyclicReduction`, or None where the layout is not cyclically
+    symmetric or the constants are not block circulant to CIRCULANT_RTOL. Computed (and
+    verified) once per set of constants; M, G and K are combinations of the constants, so
+    verifying the nine constants and their skew parts verifies every (L, L̇, σ̄, μ)."""
+    constants = model.constants
+    hit = _REDUCTIONS.get(id(constants))
+    if hit is not None and hit[0] is constants:
+        return hit[1]
+    reduction = None
+    sectors = cyclic_layout_sectors(model)
+    if sectors is not None:
+        stack, dev_u = _fourier_blocks(np.asarray(constants.stack), sectors)
+        gyro, dev_g = _fourier_blocks(model.gyroscopic_constants(), sectors)
+        deviation = max(dev_u, dev_g)
+        if deviation <= CIRCULANT_RTOL:
+            reduction = CyclicReduction(sectors.shape[0], sectors, tuple(stack), tuple(gyro),
+                                        deviation)  # fmt: skip
+    if len(_REDUCTIONS) >= 16:
+        _REDUCTIONS.clear()
+    _REDUCTIONS[id(constants)] = (constants, reduction)
+    return reduction
+
+
+def resolved_method(model: SailModel, method: Method = "auto") -> str:
+    """ "symmetric" or "dense": what ``method`` solves for ``model``."""
+    return "dense" if _resolve_method(model, method) is None else "symmetric"
+
+
+def _resolve_method(model: SailModel, method: str) -> CyclicReduction | None:
+    if method not in ("auto", "dense", "symmetric"):
+        raise ValueError(f"method must be 'auto', 'dense' or 'symmetric', got {method!r}")
+    if method == "dense":
+        return None
+    reduction = cyclic_reduction(model)
+    if reduction is None and method == "symmetric":
+        raise ValueError(
+            f"method='symmetric' needs a cyclically symmetric layout (four booms 90° apart, "
+            f"equal quadrants); layout {model.layout.name!r} is not: use 'auto' or 'dense'"
+        )
+    return reduction
+
+
+def _eig(a, b, vectors: Vectors):
+    """(λ, left or None, right or None) of a x = λ b x (b None: standard problem)."""
+    if vectors is None:
+        lam = scipy.linalg.eigvals(a, b, check_finite=False, overwrite_a=True)
+        vl = vr = None
+    elif vectors == "both":
+        lam, vl, vr = scipy.linalg.eig(a, b, left=True, right=True, check_finite=False,
+                                       overwrite_a=True)  # fmt: skip
+    else:
+        lam, vr = scipy.linalg.eig(a, b, check_finite=False, overwrite_a=True)
+        vl = None
+    if b is not None:
+        lam = np.asarray(lam, dtype=complex)
+        if not np.all(np.isfinite(lam)):
+            raise FloatingPointError("the pencil has infinite eigenvalues (singular mass?)")
+    return lam, vl, vr
+
+
+def _linearisation(M, G, K, form: Form):
+    if form == "standard":
+        return first_order_matrix(M, G, K), None
+    e, f = first_order_pencil(M, G, K)
+    return -f, e
+
+
+def class_solves(
+    model: SailModel,
+    reduction: CyclicReduction,
+    length: float,
+    rate: float,
+    form: Form = "standard",
+    vectors: Vectors = None,
+):
+    """Per Fourier class k = 0 … order − 1: (λ, left, right) of the class's first-order
+    problem on [u̇; u] (block vectors, unnormalised as LAPACK gives them), and the class's
+    mass M_k. Classes above order/2 are the conjugates of their partners ``order − k``."""
+    out = {}
+    for k, (M, G, K) in zip(reduction.solved_classes, reduction.blocks(model, length, rate),
+                            strict=True):  # fmt: skip
+        a, b = _linearisation(M, G, K, form)
+        out[k] = (*_eig(a, b, vectors), M)
+    for k in range(reduction.order // 2 + 1, reduction.order):
+        lam, vl, vr, M = out[reduction.order - k]
+        out[k] = (lam.conj(), None if vl is None else vl.conj(),
+                  None if vr is None else vr.conj(), M.conj())  # fmt: skip
+    return [out[k] for k in range(reduction.order)]
+
+
+def descending_real_order(eigenvalues: np.ndarray, classes: np.ndarray | None = None) -> np.ndarray:
+    """Indices sorting ``eigenvalues`` by descending real part, ties by descending imag
+    (then by ascending ``classes``, if given)."""
+    keys = (-eigenvalues.imag, -eigenvalues.real)
+    if classes is not None:
+        keys = (classes,) + keys
+    return np.lexsort(keys)
 
 
 @dataclass(frozen=True)
@@ -110,8 +342,13 @@ class FrozenEigen:
     """All 2n̄ frozen eigenvalues at one (L, L̇, σ̄, μ), sorted by descending real part.
 
     ``right[:, i]`` (and ``left[:, i]``) is the eigenvector of ``eigenvalues[i]`` on
-    x = [q̇; q] (unit 2-norm as LAPACK returns it); :attr:`q_part` is its q̄ half (the
+    x = [q̇; q] in system coordinates (unit 2-norm); :attr:`q_part` is its q̄ half (the
     deflection pattern, for plotting with :func:`sailsim.field.deflection_field`).
+    ``symmetry_class[i]`` is the Fourier index k of the eigenvalue's cyclic-symmetry class
+    (module docstring), or NO_CLASS (−1) where the dense problem was solved; ``method`` says
+    which ("symmetric" or "dense"). From the symmetric path, the eigenvectors of a real
+    eigenvalue of the real classes (k = 0, 2) are real, and those of k = 3 are the complex
+    conjugates of k = 1's.
     """
 
     length: float  # m
@@ -121,6 +358,8 @@ class FrozenEigen:
     eigenvalues: np.ndarray  # (2n̄,) complex, 1/s
     right: np.ndarray | None = None  # (2n̄, 2n̄)
     left: np.ndarray | None = None  # (2n̄, 2n̄), yᴴ A = λ yᴴ
+    symmetry_class: np.ndarray | None = None  # (2n̄,) int
+    method: str = "dense"
 
     @property
     def size(self) -> int:
@@ -151,37 +390,40 @@ def frozen_eigenvalues(
     membrane_density: float | None = None,
     form: Form = "standard",
     vectors: Vectors = None,
+    method: Method = "auto",
 ) -> FrozenEigen:
     """The 2n̄ eigenvalues λ of det(λ²M + λG + K) = 0 at fixed length ``length`` [m],
     constant rate ``rate`` [m/s] (L̈ = 0) and L0 = L (MODEL.md §8.3), sorted by descending
     real part. ``prestress`` [Pa] and ``membrane_density`` [kg/m²] override the model's.
 
     ``form`` picks the standard matrix A or the generalized pencil (E, F) (module docstring);
-    ``vectors`` = "right" adds right eigenvectors, "both" right and left ones.
+    ``vectors`` = "right" adds right eigenvectors, "both" right and left ones. ``method``:
+    "symmetric" solves the cyclic-symmetry classes separately (full sail only), "dense" the
+    whole 2n̄ × 2n̄ problem, "auto" (default) the former where it applies.
     """
     if form not in ("standard", "pencil"):
         raise ValueError(f"form must be 'standard' or 'pencil', got {form!r}")
     if vectors not in (None, "right", "both"):
         raise ValueError(f"vectors must be None, 'right' or 'both', got {vectors!r}")
     fm = frozen_model(model, prestress, membrane_density)
-    M, G, K = fm.matrices(length, rate, 0.0)
-    left = vectors == "both"
-    if form == "standard":
-        a, b = first_order_matrix(M, G, K), None
+    reduction = _resolve_method(fm, method)
+    if reduction is None:
+        M, G, K = fm.matrices(length, rate, 0.0)
+        a, b = _linearisation(M, G, K, form)
+        lam, vl, vr = _eig(a, b, vectors)
+        classes = np.full(lam.size, NO_CLASS)
     else:
-        e, f = first_order_pencil(M, G, K)
-        a, b = -f, e
-    if vectors is None:
-        lam = scipy.linalg.eigvals(a, b, check_finite=False, overwrite_a=True)
-        vl = vr = None
-    else:
-        out = scipy.linalg.eig(a, b, left=left, right=True, check_finite=False, overwrite_a=True)
-        lam, vl, vr = (out[0], out[1], out[2]) if left else (out[0], None, out[1])
-    if b is not None:
-        lam = np.asarray(lam, dtype=complex)
-        if not np.all(np.isfinite(lam)):
-            raise FloatingPointError("the pencil has infinite eigenvalues (singular mass?)")
-    order = descending_real_order(lam)
+        parts = class_solves(fm, reduction, length, rate, form, vectors)
+        lam = np.concatenate([p[0] for p in parts])
+        classes = np.repeat(np.arange(reduction.order), [p[0].size for p in parts])
+
+        def expand(i):
+            if vectors is None or (i == 1 and vectors != "both"):
+                return None
+            return np.hstack([reduction.expand(k, p[i]) for k, p in enumerate(parts)])
+
+        vl, vr = expand(1), expand(2)
+    order = descending_real_order(lam, classes)
     return FrozenEigen(
         length=float(length),
         rate=float(rate),
@@ -190,6 +432,8 @@ def frozen_eigenvalues(
         eigenvalues=lam[order],
         right=None if vr is None else _unit_columns(vr[:, order]),
         left=None if vl is None else _unit_columns(vl[:, order]),
+        symmetry_class=classes[order],
+        method="dense" if reduction is None else "symmetric",
     )
 
 
@@ -203,9 +447,11 @@ def growth_rate(
     rate: float,
     prestress: float | None = None,
     membrane_density: float | None = None,
+    method: Method = "auto",
 ) -> tuple[float, complex, float]:
     """(max Re λ, the eigenvalue attaining it, max |λ|) at one frozen point."""
-    lam = frozen_eigenvalues(model, length, rate, prestress, membrane_density=membrane_density)
+    lam = frozen_eigenvalues(model, length, rate, prestress, membrane_density=membrane_density,
+                             method=method)  # fmt: skip
     return (
         float(lam.eigenvalues[0].real),
         complex(lam.eigenvalues[0]),
@@ -276,16 +522,39 @@ def branch_overlaps(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 
 def match_branches(
-    previous: np.ndarray, current: np.ndarray, previous_eigenvalues: np.ndarray | None = None
+    previous: np.ndarray,
+    current: np.ndarray,
+    previous_eigenvalues: np.ndarray | None = None,
+    previous_classes: np.ndarray | None = None,
+    current_classes: np.ndarray | None = None,
 ) -> np.ndarray:
     """``perm`` with branch ``perm[i]`` of ``current`` the continuation of branch i of
     ``previous`` (signatures from :func:`tracking_vectors`): the assignment maximising
-    Σ |⟨x̃ᵢ, x̃ⱼ⟩_M| (``scipy.optimize.linear_sum_assignment``).
+    Σ |⟨x̃ᵢ, x̃ⱼ⟩_M| (``scipy.optimize.linear_sum_assignment``). With symmetry classes
+    given, branches are matched only within their class (overlaps between classes vanish
+    exactly; the signatures of different classes may then even live in different spaces).
 
     Exact ties occur where a real pair splits into a complex pair (a real vector overlaps a
     vector and its conjugate equally). They are broken in a canonical order — the rows sorted
     by ``previous_eigenvalues`` (descending real part), the columns as given — so that the
     result does not depend on how the branches happened to be numbered."""
+    if previous_classes is None or current_classes is None:
+        return _match_one_class(previous, current, previous_eigenvalues)
+    previous_classes = np.asarray(previous_classes)
+    current_classes = np.asarray(current_classes)
+    perm = np.empty(previous.shape[1], dtype=int)
+    for c in np.unique(previous_classes):
+        rows = np.flatnonzero(previous_classes == c)
+        cols = np.flatnonzero(current_classes == c)
+        if rows.size != cols.size:
+            raise ValueError(f"symmetry class {c} has {rows.size} branches before and "
+                             f"{cols.size} after")  # fmt: skip
+        lam = None if previous_eigenvalues is None else previous_eigenvalues[rows]
+        perm[rows] = cols[_match_one_class(previous[:, rows], current[:, cols], lam)]
+    return perm
+
+
+def _match_one_class(previous, current, previous_eigenvalues):
     overlap = branch_overlaps(previous, current)
     best = np.argmax(overlap, axis=1)
     if np.unique(best).size == best.size:
@@ -297,6 +566,8 @@ def match_branches(
         if previous_eigenvalues is not None
         else np.arange(overlap.shape[0])
     )
+    import scipy.optimize  # here, not at the top: pool workers then start faster
+
     rows, cols = scipy.optimize.linear_sum_assignment(overlap[order], maximize=True)
     perm = np.empty_like(cols)
     perm[order[rows]] = cols
@@ -306,46 +577,79 @@ def match_branches(
 @dataclass(frozen=True)
 class TrackedLine:
     """Eigenvalues along a line of points, column j following one branch; the tracking
-    vectors of the first and last points (same column order) allow stitching lines."""
+    vectors of the first and last points (same column order) allow stitching lines.
+    ``classes[j]`` is branch j's symmetry class (NO_CLASS from the dense path); with the
+    symmetric path the signatures hold the class's block mode shapes (n_s + 1 rows)."""
 
     eigenvalues: np.ndarray  # (P, 2n̄)
-    first_vectors: np.ndarray  # (n̄ + 1, 2n̄) signatures, see tracking_vectors
-    last_vectors: np.ndarray  # (n̄ + 1, 2n̄)
+    first_vectors: np.ndarray  # (n̄ + 1 or n_s + 1, 2n̄) signatures, see tracking_vectors
+    last_vectors: np.ndarray
+    classes: np.ndarray | None = None  # (2n̄,) int
+
+    @property
+    def branch_classes(self) -> np.ndarray:
+        if self.classes is None:
+            return np.full(self.eigenvalues.shape[1], NO_CLASS)
+        return self.classes
 
 
-def track_line(model: SailModel, points: Sequence[tuple[float, float, float, float]]):
-    """Solve the frozen problem at ``points`` = [(length, rate, prestress, density), …] in
-    order and follow every branch by eigenvector continuity. Column order: descending real
-    part at the first point."""
-    eigs: list[np.ndarray] = []
-    first = previous = None
-    factors: dict[tuple[float, float], np.ndarray] = {}  # M depends on L and μ only
-    for length, rate, prestress, density in points:
-        fm = frozen_model(model, prestress, density)
-        fe = frozen_eigenvalues(fm, length, rate, vectors="right")
-        key = (float(length), fm.params.membrane_areal_density)
+def _point_signatures(fm: SailModel, length: float, rate: float, reduction, factors: dict):
+    """(λ, classes, signatures) at one frozen point, in solver order."""
+    key = (float(length), fm.params.membrane_areal_density)  # M depends on L and μ only
+    if reduction is None:
+        fe = frozen_eigenvalues(fm, length, rate, vectors="right", method="dense")
         if key not in factors:
             factors[key] = _mass_factor(fm.matrices(length, rate).mass)
         vec = tracking_vectors(fe.eigenvalues, fe.right, mass_factor=factors[key])
-        lam = fe.eigenvalues
-        if previous is not None:
-            perm = match_branches(previous, vec, eigs[-1])
-            lam, vec = lam[perm], vec[:, perm]
-        else:
+        return fe.eigenvalues, fe.symmetry_class, vec
+    parts = class_solves(fm, reduction, length, rate, "standard", "right")
+    if key not in factors:
+        factors[key] = [_mass_factor(p[3]) for p in parts]
+    lam = np.concatenate([p[0] for p in parts])
+    classes = np.repeat(np.arange(reduction.order), [p[0].size for p in parts])
+    vec = np.hstack([tracking_vectors(p[0], p[2], mass_factor=r)
+                     for p, r in zip(parts, factors[key], strict=True)])  # fmt: skip
+    return lam, classes, vec
+
+
+def track_line(
+    model: SailModel,
+    points: Sequence[tuple[float, float, float, float]],
+    method: Method = "auto",
+) -> TrackedLine:
+    """Solve the frozen problem at ``points`` = [(length, rate, prestress, density), …] in
+    order and follow every branch by eigenvector continuity (within its symmetry class when
+    ``method`` resolves to "symmetric"). Column order: descending real part at the first
+    point."""
+    eigs: list[np.ndarray] = []
+    first = previous = columns = None
+    factors: dict = {}
+    reduction = _resolve_method(model, method)
+    for length, rate, prestress, density in points:
+        fm = frozen_model(model, prestress, density)
+        lam, classes, vec = _point_signatures(fm, length, rate, reduction, factors)
+        if previous is None:
+            order = descending_real_order(lam, classes)
+            lam, vec, columns = lam[order], vec[:, order], classes[order]
             first = vec
+        else:
+            perm = match_branches(previous, vec, eigs[-1], columns, classes)
+            lam, vec = lam[perm], vec[:, perm]
         eigs.append(lam)
         previous = vec
-    return TrackedLine(np.array(eigs), first, previous)
+    return TrackedLine(np.array(eigs), first, previous, columns)
 
 
 def stitch_lines(parts: Sequence[TrackedLine]) -> np.ndarray:
     """Join consecutive :class:`TrackedLine` pieces of one line into (P, 2n̄) tracked
     eigenvalues, continuing each branch from the last point of one piece to the first point
-    of the next (the same step :func:`track_line` takes inside a piece)."""
+    of the next (the same step :func:`track_line` takes inside a piece). Global branch j is
+    column j of the first piece (its class: ``parts[0].branch_classes[j]``)."""
     out = [parts[0].eigenvalues]
     order = np.arange(parts[0].eigenvalues.shape[1])  # global branch -> column of this piece
     for prev, cur in zip(parts[:-1], parts[1:], strict=True):
-        step = match_branches(prev.last_vectors, cur.first_vectors, prev.eigenvalues[-1])
+        step = match_branches(prev.last_vectors, cur.first_vectors, prev.eigenvalues[-1],
+                              prev.branch_classes, cur.branch_classes)  # fmt: skip
         order = step[order]
         out.append(cur.eigenvalues[:, order])
     return np.concatenate(out, axis=0)
@@ -437,6 +741,8 @@ def _critical(
         if i == len(grid) - 1:
             return "unstable", None, None, scale
         a, b = grid[i], grid[i + 1]
+    import scipy.optimize
+
     threshold = GROWTH_RTOL * scale
     value = scipy.optimize.brentq(lambda x: evaluate(x)[0] - threshold, a, b, xtol=tolerance)
     # the crossing eigenvalue, read just on the unstable side of the root
@@ -454,6 +760,7 @@ def critical_prestress(
     search: tuple[float, float] = (10.0, 1000.0),
     num: int = 100,
     tolerance: float = 0.1,
+    method: Method = "auto",
 ) -> CriticalPoint:
     """The largest tip prestress σ̄_c [Pa] below which some frozen eigenvalue has Re λ > 0,
     at fixed length ``length`` [m] and rate ``rate`` [m/s] (L̈ = 0, L0 = L).
@@ -482,7 +789,7 @@ def critical_prestress(
     grid = _grid(search, num, "prestress search range")
 
     def evaluate(s: float):
-        return growth_rate(fm, length, rate, s)
+        return growth_rate(fm, length, rate, s, method=method)
 
     status, value, lam, scale = _critical(evaluate, grid, unstable_above=False,
                                           tolerance=tolerance)  # fmt: skip
@@ -504,6 +811,7 @@ def critical_rate(
     search: tuple[float, float] = (0.0, 2.0),
     num: int = 81,
     tolerance: float = 1e-4,
+    method: Method = "auto",
 ) -> CriticalPoint:
     """The smallest constant deployment rate L̇_c [m/s] above which some frozen eigenvalue has
     Re λ > 0, at fixed length [m] and tip prestress [Pa] (the inverse of
@@ -512,7 +820,7 @@ def critical_rate(
     grid = _grid(search, num, "rate search range")
 
     def evaluate(r: float):
-        return growth_rate(fm, length, r)
+        return growth_rate(fm, length, r, method=method)
 
     status, value, lam, scale = _critical(evaluate, grid, unstable_above=True,
                                           tolerance=tolerance)  # fmt: skip
@@ -534,10 +842,10 @@ def _grid(search: tuple[float, float], num: int, what: str) -> np.ndarray:
 
 
 def _critical_prestress_task(args) -> dict:
-    model, length, rate, density, search, num, tolerance = args
+    model, length, rate, density, search, num, tolerance, *rest = args
     return critical_prestress(
         model, length, rate, membrane_density=density, search=search, num=num,
-        tolerance=tolerance,
+        tolerance=tolerance, method=rest[0] if rest else "auto",
     ).to_dict()  # fmt: skip
 
 
@@ -551,6 +859,7 @@ def stability_boundary(
     num: int = 100,
     tolerance: float = 0.1,
     map_function: Callable = map,
+    method: Method = "auto",
 ):
     """The stability boundary σ̄_c(L̇) at one length: :func:`critical_prestress` for each
     rate, as an ``xarray.Dataset`` on dimension ``rate``. ``critical_prestress`` is NaN where
@@ -561,7 +870,8 @@ def stability_boundary(
 
     fm = frozen_model(model, membrane_density=membrane_density)
     rates = np.asarray(list(rates), dtype=float)
-    tasks = [(fm, float(length), float(r), None, search, num, tolerance) for r in rates]
+    tasks = [(fm, float(length), float(r), None, search, num, tolerance, method)
+             for r in rates]  # fmt: skip
     results = list(map_function(_critical_prestress_task, tasks))
     nan = float("nan")
 
@@ -612,6 +922,7 @@ def eigenvalue_sensitivities(
     prestress: float | None = None,
     *,
     membrane_density: float | None = None,
+    method: Method = "auto",
 ) -> Sensitivities:
     """First-order perturbation dλ = yᴴ (dA) x / yᴴ x of every (simple) eigenvalue, with x, y
     the right and left eigenvectors of A and dA = [[−M⁻¹dG, −M⁻¹dK], [0, 0]] (M depends on
@@ -620,10 +931,12 @@ def eigenvalue_sensitivities(
     The derivatives of G and K come from :meth:`SailModel.coefficients`: at L̈ = 0 and L0 = L
     the stiffness is affine in σ̄ (σ̄h U_ten − σ̄A/L U_pre), G is linear in L̇ and K is
     quadratic in L̇ (μL̇², ρL̇²/L terms), so dK/dσ̄ = K(σ̄=1) − K(σ̄=0), dG/dL̇ = G(L̇=1) and
-    dK/dL̇ = 2L̇ (K(L̇=1) − K(L̇=0)). Meaningless for a defective or degenerate eigenvalue.
+    dK/dL̇ = 2L̇ (K(L̇=1) − K(L̇=0)). Meaningless for a defective or degenerate eigenvalue
+    (a pair degenerate across two symmetry classes is fine with the "symmetric" method: each
+    twin's vectors lie in its class, which dA preserves).
     """
     fm = frozen_model(model, prestress, membrane_density)
-    fe = frozen_eigenvalues(fm, length, rate, vectors="both")
+    fe = frozen_eigenvalues(fm, length, rate, vectors="both", method=method)
     n = fe.size
     M, _, _ = fm.matrices(length, rate, 0.0)
     U = fm.constants.stack

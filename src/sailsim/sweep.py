@@ -48,7 +48,16 @@ import numpy as np
 import xarray as xr
 
 from .model import SailModel
-from .stability import TrackedLine, distinct_indices, frozen_model, stitch_lines, track_line
+from .stability import (
+    NO_CLASS,
+    Method,
+    TrackedLine,
+    distinct_indices,
+    frozen_model,
+    resolved_method,
+    stitch_lines,
+    track_line,
+)
 
 #: Canonical order of the sweep dimensions in the output Dataset.
 SWEEP_DIMS = ("membrane_density", "length", "rate", "prestress")
@@ -215,7 +224,7 @@ class SweepStore:
         try:
             with np.load(file) as data:
                 return TrackedLine(data["eigenvalues"], data["first_vectors"],
-                                   data["last_vectors"])  # fmt: skip
+                                   data["last_vectors"], data["classes"])  # fmt: skip
         except (OSError, ValueError, KeyError):  # unreadable: recompute it
             return None
 
@@ -225,7 +234,7 @@ class SweepStore:
         os.close(fd)
         try:
             np.savez(tmp, eigenvalues=part.eigenvalues, first_vectors=part.first_vectors,
-                     last_vectors=part.last_vectors)  # fmt: skip
+                     last_vectors=part.last_vectors, classes=part.branch_classes)  # fmt: skip
             os.replace(tmp, self.path / f"{key}.npz")
         finally:
             if os.path.exists(tmp):
@@ -243,10 +252,6 @@ class _Chunk:
     line: int
     start: int
     points: tuple[tuple[float, float, float, float], ...]  # (L, L̇, σ̄, μ)
-
-
-def _solve_chunk(model: SailModel, points) -> TrackedLine:
-    return track_line(model, points)
 
 
 def _as_axis(name: str, value) -> tuple[np.ndarray, bool]:
@@ -275,6 +280,7 @@ def sweep(
     store: str | Path | SweepStore | None = None,
     progress: bool = False,
     chunk_size: int = 32,
+    method: Method = "auto",
 ) -> xr.Dataset:
     """Frozen eigenvalues (L̈ = 0, L0 = L) on the grid of the given values, branches tracked
     along ``track`` (default: prestress if swept, else the last swept dimension).
@@ -285,6 +291,13 @@ def sweep(
     Returns an ``xarray.Dataset`` with ``eigenvalue_real``, ``eigenvalue_imag`` [1/s] on
     (swept dims…, ``branch``) — branch j follows one eigenvalue along ``track``, numbered by
     descending real part at the first point of each line — and ``growth_rate`` = max Re λ.
+    ``symmetry_class`` (lines…, ``branch``) is each branch's cyclic-symmetry class (Fourier
+    index k; −1 where the dense problem was solved). ``method``: see
+    :func:`sailsim.stability.frozen_eigenvalues`; with "symmetric" (what "auto" picks for the
+    full sail) branches are tracked within their class.
+
+    Each task is one chunk, :func:`sailsim.stability.track_line` itself: a pool worker
+    imports only the model and the stability module (not xarray), so it starts quickly.
     """
     if chunk_size < 1:
         raise ValueError(f"chunk_size must be >= 1, got {chunk_size}")
@@ -300,10 +313,11 @@ def sweep(
         raise ValueError(f"track must be one of {', '.join(SWEEP_DIMS)}, got {track!r}")
     others = [d for d in SWEEP_DIMS if d != track]
     fm = frozen_model(model)
+    solver = resolved_method(fm, method)
     chunks = _make_chunks(axes, others, track, chunk_size)
     n_lines = int(np.prod([axes[d].size for d in others]))
     store_obj = store if isinstance(store, SweepStore) or store is None else SweepStore(store)
-    fingerprint = model_fingerprint(fm)
+    fingerprint = model_fingerprint(fm) + solver
     parts: dict[tuple[int, int], TrackedLine] = {}
     missing: list[tuple[_Chunk, str | None]] = []
     if store_obj is not None:
@@ -321,8 +335,8 @@ def sweep(
     try:
         if missing:
             with open_runner(executor, workers) as runner:
-                tasks = [(fm, c.points) for c, _ in missing]
-                for i, part in runner.unordered(_solve_chunk, tasks):
+                tasks = [(fm, c.points, solver) for c, _ in missing]
+                for i, part in runner.unordered(track_line, tasks):
                     chunk, key = missing[i]
                     parts[chunk.line, chunk.start] = part
                     if store_obj is not None:
@@ -333,13 +347,16 @@ def sweep(
     finally:
         if bar is not None:
             bar.close()
-    lines = []
+    lines, classes = [], []
     for line in range(n_lines):
         pieces = [parts[k] for k in sorted(k for k in parts if k[0] == line)]
         lines.append(stitch_lines(pieces))
-    eig = np.array(lines).reshape([axes[d].size for d in others] + [axes[track].size, -1])
+        classes.append(pieces[0].branch_classes)
+    sizes = [axes[d].size for d in others]
+    eig = np.array(lines).reshape(sizes + [axes[track].size, -1])
+    classes = np.array(classes).reshape(sizes + [-1])
     internal = others + [track, "branch"]
-    return _dataset(fm, axes, swept, dims, track, internal, eig, chunk_size)
+    return _dataset(fm, axes, swept, dims, track, internal, eig, chunk_size, classes, solver)
 
 
 def _make_chunks(axes, others, track, chunk_size) -> list[_Chunk]:
@@ -366,7 +383,8 @@ def _progress_bar(total: int, enabled: bool, initial: int = 0, desc: str = "froz
     return tqdm(total=total, initial=initial, unit="pt", desc=desc, dynamic_ncols=True)
 
 
-def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size) -> xr.Dataset:
+def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size, classes,
+             solver) -> xr.Dataset:  # fmt: skip
     branch = np.arange(eig.shape[-1])
     coords: dict[str, Any] = {}
     for name in SWEEP_DIMS:
@@ -381,13 +399,23 @@ def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size) -> xr.D
     squeeze = tuple(i for i, d in enumerate(internal[:-1]) if not swept[d])
     if squeeze:
         eig = np.squeeze(eig, axis=squeeze)
+    # classes have no tracked axis: drop it from the squeeze positions and the names
+    t = internal.index(track)
+    class_squeeze = tuple(i if i < t else i - 1 for i in squeeze if i != t)
+    if class_squeeze:
+        classes = np.squeeze(classes, axis=class_squeeze)
     present = [internal[i] for i in keep] + ["branch"]
+    class_dims = [d for d in present if d != track]
     ds = xr.Dataset(
         {
             "eigenvalue_real": (present, eig.real, {"units": "1/s", "long_name": "Re λ"}),
             "eigenvalue_imag": (present, eig.imag, {"units": "rad/s", "long_name": "Im λ"}),
             "growth_rate": (present[:-1], eig.real.max(axis=-1),
                             {"units": "1/s", "long_name": "max Re λ"}),
+            "symmetry_class": (class_dims, classes.astype(np.int8), {
+                "long_name": "cyclic-symmetry class of the branch (Fourier index k)",
+                "flag_meaning": f"{NO_CLASS} = not classified (dense solve); k: the mode "
+                "pattern is multiplied by exp(-2 pi i k / 4) by the 90 degree rotation"}),
         },
         coords=coords,
     )  # fmt: skip
@@ -397,7 +425,9 @@ def _dataset(model, axes, swept, dims, track, internal, eig, chunk_size) -> xr.D
         analysis="frozen eigenvalues (MODEL.md §8.3): L fixed, L̇ constant, L̈ = 0, L0 = L",
         tracked_dimension=track if swept[track] else "",
         tracking="eigenvector continuity, linear_sum_assignment on |<v_i, v_j>| of "
-        "balanced states [q̇/|λ|; q]",
+        "balanced states [q̇/|λ|; q]"
+        + (", within each cyclic-symmetry class" if solver == "symmetric" else ""),
+        solver=solver,
         branch_order="descending Re λ at the first point of each tracked line",
         boom_modes=model.boom_modes,
         membrane_modes=model.membrane_modes,
@@ -450,12 +480,15 @@ def distinct_branches(ds: xr.Dataset, count: int = 3, rtol: float = 1e-7) -> xr.
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> str:
-    """Write ``ds`` (complex values already split into real/imag variables, so any NetCDF
-    engine can hold it) with the h5netcdf engine; where h5netcdf has no HDF5 writer (h5py
-    not installed) fall back to scipy's NetCDF3 writer. Returns the engine used."""
+    """Write ``ds`` (complex values already split into real/imag variables) as NetCDF4 with
+    the h5netcdf engine. Returns the engine used ("h5netcdf")."""
     try:
-        ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=False)
-        return "h5netcdf"
-    except ImportError:
-        ds.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
-        return "scipy"
+        import h5netcdf  # noqa: F401
+        import h5py  # noqa: F401
+    except ImportError as exc:
+        raise ImportError(
+            f"writing {str(path)!r} needs h5netcdf and h5py ({exc.name} is missing): "
+            "pip install h5netcdf h5py (both are sailsim dependencies)"
+        ) from None
+    ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=False)
+    return "h5netcdf"
