@@ -98,10 +98,13 @@ def draw_sail_3d(ax, mesh: SailMesh, qbar, length, exaggeration, w_scale, extent
     x, y, w = sail_surface(mesh, np.asarray(qbar), length)
     z = exaggeration * w
     norm = Normalize(-w_scale, w_scale)
-    colors = matplotlib.colormaps[CMAP](norm(w[mesh.triangles].mean(axis=1)))
+    # colour through the collection's own array so that mplot3d's depth sorting keeps each
+    # triangle's colour (setting face colours by hand got permuted by the sort)
     surf = ax.plot_trisurf(x, y, z, triangles=mesh.triangles, linewidth=0.0,
                            antialiased=False, shade=False)  # fmt: skip
-    surf.set_facecolor(colors)
+    surf.set_array(w[mesh.triangles].mean(axis=1))
+    surf.set_cmap(matplotlib.colormaps[CMAP])
+    surf.set_norm(norm)
     for b, e in mesh.boom_dirs.items():
         u = qbar[mesh.boom_dofs[b]] @ mesh.boom_psi
         r = mesh.boom_s * length
@@ -114,7 +117,10 @@ def draw_sail_3d(ax, mesh: SailMesh, qbar, length, exaggeration, w_scale, extent
     zlim = exaggeration * w_scale * 1.05
     ax.set_zlim(-zlim, zlim)
     ax.set_box_aspect((1, 1, 0.5))
-    ax.view_init(elev=28, azim=-60)
+    # orthographic view from 45° above: at lower elevations a corner rising toward the
+    # viewer is foreshortened to a sliver and the sail looks lopsided
+    ax.set_proj_type("ortho")
+    ax.view_init(elev=45, azim=-60)
     ax.set_axis_off()
     # reference: the square of side 2·extent at z = 0 (dotted), so that growth is visible
     e = extent
