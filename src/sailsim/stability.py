@@ -66,12 +66,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import scipy.linalg
 
-from .model import SailModel
+if TYPE_CHECKING:  # not imported at run time: pool workers get plain arrays (BlockProblem)
+    from .model import SailModel
 
 Form = Literal["standard", "pencil"]
 Vectors = Literal["right", "both"] | None
@@ -156,15 +157,6 @@ class CyclicReduction:
     def solved_classes(self) -> tuple[int, ...]:
         """The Fourier indices solved; the others are conjugates (k ↔ order − k)."""
         return tuple(range(self.order // 2 + 1))
-
-    def blocks(self, model: SailModel, length: float, rate: float):
-        """[(M_k, G_k, K_k) for k in :attr:`solved_classes`] at L̈ = 0."""
-        c_m, c_g, c_k = model.coefficients(length, rate, 0.0)
-        return [
-            (np.tensordot(c_m, u, axes=1), np.tensordot(c_g, g, axes=1),
-             np.tensordot(c_k, u, axes=1))
-            for u, g in zip(self.stack, self.gyro_stack, strict=True)
-        ]  # fmt: skip
 
     def expand(self, k: int, vectors: np.ndarray) -> np.ndarray:
         """Inverse DFT of class-k block vectors on [u̇; u] (2n_s, m) to system vectors on
@@ -305,27 +297,55 @@ def _linearisation(M, G, K, form: Form):
     return -f, e
 
 
-def class_solves(
-    model: SailModel,
-    reduction: CyclicReduction,
-    length: float,
-    rate: float,
-    form: Form = "standard",
-    vectors: Vectors = None,
-):
-    """Per Fourier class k = 0 … order − 1: (λ, left, right) of the class's first-order
-    problem on [u̇; u] (block vectors, unnormalised as LAPACK gives them), and the class's
-    mass M_k. Classes above order/2 are the conjugates of their partners ``order − k``."""
-    out = {}
-    for k, (M, G, K) in zip(reduction.solved_classes, reduction.blocks(model, length, rate),
-                            strict=True):  # fmt: skip
-        a, b = _linearisation(M, G, K, form)
-        out[k] = (*_eig(a, b, vectors), M)
-    for k in range(reduction.order // 2 + 1, reduction.order):
-        lam, vl, vr, M = out[reduction.order - k]
-        out[k] = (lam.conj(), None if vl is None else vl.conj(),
-                  None if vr is None else vr.conj(), M.conj())  # fmt: skip
-    return [out[k] for k in range(reduction.order)]
+@dataclass(frozen=True)
+class BlockProblem:
+    """The frozen problem as plain arrays (what a pool worker needs, without the model):
+    per solved block the constants and gyroscopic constants, combined at a point with
+    :meth:`SailModel.coefficients`' weights into M = Σ c_M[i] stacks[b][i], G, K.
+
+    ``classes[b]`` is block b's symmetry class; the blocks after the solved ones are the
+    complex conjugates of the solved blocks ``conjugate_of``. The dense problem is one block
+    of class NO_CLASS."""
+
+    classes: tuple[int, ...]
+    stacks: tuple[np.ndarray, ...]  # per solved block: (9, n, n)
+    gyro_stacks: tuple[np.ndarray, ...]
+    conjugate_of: tuple[int, ...] = ()
+
+    @property
+    def symmetric(self) -> bool:
+        return self.classes != (NO_CLASS,)
+
+
+def block_problem(model: SailModel, method: Method = "auto") -> BlockProblem:
+    """The :class:`BlockProblem` that ``method`` solves for ``model``."""
+    reduction = _resolve_method(model, method)
+    if reduction is None:
+        return BlockProblem((NO_CLASS,), (np.asarray(model.constants.stack),),
+                            (model.gyroscopic_constants(),))  # fmt: skip
+    solved = reduction.solved_classes
+    extra = tuple(k for k in range(reduction.order) if k not in solved)
+    return BlockProblem(solved + extra, reduction.stack, reduction.gyro_stack,
+                        tuple(solved.index(reduction.order - k) for k in extra))  # fmt: skip
+
+
+def solve_blocks(problem: BlockProblem, coefficients, form: Form = "standard",
+                 vectors: Vectors = None) -> list[tuple]:  # fmt: skip
+    """Per block of ``problem`` (order of ``problem.classes``): (λ, left, right, M) of its
+    first-order problem at ``coefficients`` = (c_M, c_G, c_K); vectors on [u̇; u] as LAPACK
+    returns them (None where not asked for)."""
+    c_m, c_g, c_k = coefficients
+    out = []
+    for u, g in zip(problem.stacks, problem.gyro_stacks, strict=True):
+        M = np.tensordot(c_m, u, axes=1)
+        a, b = _linearisation(M, np.tensordot(c_g, g, axes=1), np.tensordot(c_k, u, axes=1),
+                              form)  # fmt: skip
+        out.append((*_eig(a, b, vectors), M))
+    for j in problem.conjugate_of:
+        lam, vl, vr, M = out[j]
+        out.append((lam.conj(), None if vl is None else vl.conj(),
+                    None if vr is None else vr.conj(), M.conj()))  # fmt: skip
+    return out
 
 
 def descending_real_order(eigenvalues: np.ndarray, classes: np.ndarray | None = None) -> np.ndarray:
@@ -406,23 +426,21 @@ def frozen_eigenvalues(
     if vectors not in (None, "right", "both"):
         raise ValueError(f"vectors must be None, 'right' or 'both', got {vectors!r}")
     fm = frozen_model(model, prestress, membrane_density)
-    reduction = _resolve_method(fm, method)
-    if reduction is None:
-        M, G, K = fm.matrices(length, rate, 0.0)
-        a, b = _linearisation(M, G, K, form)
-        lam, vl, vr = _eig(a, b, vectors)
-        classes = np.full(lam.size, NO_CLASS)
-    else:
-        parts = class_solves(fm, reduction, length, rate, form, vectors)
-        lam = np.concatenate([p[0] for p in parts])
-        classes = np.repeat(np.arange(reduction.order), [p[0].size for p in parts])
+    problem = block_problem(fm, method)
+    parts = solve_blocks(problem, fm.coefficients(length, rate, 0.0), form, vectors)
+    lam = np.concatenate([p[0] for p in parts])
+    classes = np.repeat(np.array(problem.classes), [p[0].size for p in parts])
+    reduction = cyclic_reduction(fm) if problem.symmetric else None
 
-        def expand(i):
-            if vectors is None or (i == 1 and vectors != "both"):
-                return None
-            return np.hstack([reduction.expand(k, p[i]) for k, p in enumerate(parts)])
+    def expand(i):
+        if parts[0][i] is None:
+            return None
+        if reduction is None:
+            return parts[0][i]
+        return np.hstack([reduction.expand(k, p[i])
+                          for k, p in zip(problem.classes, parts, strict=True)])  # fmt: skip
 
-        vl, vr = expand(1), expand(2)
+    vl, vr = expand(1), expand(2)
     order = descending_real_order(lam, classes)
     return FrozenEigen(
         length=float(length),
@@ -593,23 +611,38 @@ class TrackedLine:
         return self.classes
 
 
-def _point_signatures(fm: SailModel, length: float, rate: float, reduction, factors: dict):
-    """(λ, classes, signatures) at one frozen point, in solver order."""
-    key = (float(length), fm.params.membrane_areal_density)  # M depends on L and μ only
-    if reduction is None:
-        fe = frozen_eigenvalues(fm, length, rate, vectors="right", method="dense")
+def track_blocks(problem: BlockProblem, coefficients: Sequence) -> TrackedLine:
+    """:func:`track_line` on plain arrays: ``coefficients[p]`` = (c_M, c_G, c_K) of point p
+    (:meth:`SailModel.coefficients` at L̈ = 0 of the frozen model there). This is the task a
+    sweep sends to its workers."""
+    eigs: list[np.ndarray] = []
+    first = previous = columns = None
+    factors: dict[bytes, list] = {}  # Cholesky factors of the block masses, by c_M
+    for c in coefficients:
+        parts = solve_blocks(problem, c, "standard", "right")
+        key = np.asarray(c[0]).tobytes()
         if key not in factors:
-            factors[key] = _mass_factor(fm.matrices(length, rate).mass)
-        vec = tracking_vectors(fe.eigenvalues, fe.right, mass_factor=factors[key])
-        return fe.eigenvalues, fe.symmetry_class, vec
-    parts = class_solves(fm, reduction, length, rate, "standard", "right")
-    if key not in factors:
-        factors[key] = [_mass_factor(p[3]) for p in parts]
-    lam = np.concatenate([p[0] for p in parts])
-    classes = np.repeat(np.arange(reduction.order), [p[0].size for p in parts])
-    vec = np.hstack([tracking_vectors(p[0], p[2], mass_factor=r)
-                     for p, r in zip(parts, factors[key], strict=True)])  # fmt: skip
-    return lam, classes, vec
+            factors[key] = [_mass_factor(p[3]) for p in parts]
+        lam = np.concatenate([p[0] for p in parts])
+        classes = np.repeat(np.array(problem.classes), [p[0].size for p in parts])
+        vec = np.hstack([tracking_vectors(p[0], p[2], mass_factor=r)
+                         for p, r in zip(parts, factors[key], strict=True)])  # fmt: skip
+        if previous is None:
+            order = descending_real_order(lam, classes)
+            lam, vec, columns = lam[order], vec[:, order], classes[order]
+            first = vec
+        else:
+            perm = match_branches(previous, vec, eigs[-1], columns, classes)
+            lam, vec = lam[perm], vec[:, perm]
+        eigs.append(lam)
+        previous = vec
+    return TrackedLine(np.array(eigs), first, previous, columns)
+
+
+def point_coefficients(model: SailModel, points) -> np.ndarray:
+    """(P, 3, 9) frozen coefficients (c_M, c_G, c_K) at ``points`` = [(L, L̇, σ̄, μ), …]."""
+    return np.array([frozen_model(model, s, mu).coefficients(length, rate, 0.0)
+                     for length, rate, s, mu in points])  # fmt: skip
 
 
 def track_line(
@@ -621,23 +654,7 @@ def track_line(
     order and follow every branch by eigenvector continuity (within its symmetry class when
     ``method`` resolves to "symmetric"). Column order: descending real part at the first
     point."""
-    eigs: list[np.ndarray] = []
-    first = previous = columns = None
-    factors: dict = {}
-    reduction = _resolve_method(model, method)
-    for length, rate, prestress, density in points:
-        fm = frozen_model(model, prestress, density)
-        lam, classes, vec = _point_signatures(fm, length, rate, reduction, factors)
-        if previous is None:
-            order = descending_real_order(lam, classes)
-            lam, vec, columns = lam[order], vec[:, order], classes[order]
-            first = vec
-        else:
-            perm = match_branches(previous, vec, eigs[-1], columns, classes)
-            lam, vec = lam[perm], vec[:, perm]
-        eigs.append(lam)
-        previous = vec
-    return TrackedLine(np.array(eigs), first, previous, columns)
+    return track_blocks(block_problem(model, method), point_coefficients(model, points))
 
 
 def stitch_lines(parts: Sequence[TrackedLine]) -> np.ndarray:

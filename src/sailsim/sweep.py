@@ -34,7 +34,9 @@ import hashlib
 import json
 import os
 import shutil
+import sys
 import tempfile
+import types
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from concurrent.futures import as_completed as futures_as_completed
@@ -52,11 +54,12 @@ from .stability import (
     NO_CLASS,
     Method,
     TrackedLine,
+    block_problem,
     distinct_indices,
     frozen_model,
-    resolved_method,
+    point_coefficients,
     stitch_lines,
-    track_line,
+    track_blocks,
 )
 
 #: Canonical order of the sweep dimensions in the output Dataset.
@@ -89,11 +92,34 @@ def single_threaded_blas_environment() -> Iterator[None]:
                 os.environ[k] = v
 
 
-class Runner:
-    """Submit tasks to a concurrent.futures executor, a Dask client, or run them inline."""
+@contextmanager
+def _main_module_hidden() -> Iterator[None]:
+    """Hide this process's ``__main__`` while spawning pool workers.
 
-    def __init__(self, backend: Any = None, kind: str = "serial") -> None:
-        self.backend, self.kind = backend, kind
+    A spawned worker re-imports the parent's main script (as ``__mp_main__``) before it runs
+    anything, so that functions defined there can be unpickled. Our tasks are sailsim
+    functions, never the script's; but the script — the ``sailsim`` CLI entry point, a
+    benchmark, the report generator — typically imports typer, pydantic, xarray and the
+    like, about 1 s of a worker's start against 0.4 s for what a frozen solve needs (NumPy,
+    SciPy's linalg, sailsim.stability). With a stand-in ``__main__`` that has no file, the
+    spawn preparation data names no main module and the worker skips that import. Used only
+    for our own local pool, and only around the ``submit`` calls that spawn workers."""
+    main = sys.modules.get("__main__")
+    sys.modules["__main__"] = types.ModuleType("__main__")
+    try:
+        yield
+    finally:
+        if main is not None:
+            sys.modules["__main__"] = main
+
+
+class Runner:
+    """Submit tasks to a concurrent.futures executor, a Dask client, or run them inline.
+    ``own_pool``: the backend is our local spawn pool, whose tasks are sailsim functions
+    (workers are then spawned without re-importing the main script)."""
+
+    def __init__(self, backend: Any = None, kind: str = "serial", own_pool: bool = False):
+        self.backend, self.kind, self.own_pool = backend, kind, own_pool
 
     @property
     def workers(self) -> int:
@@ -117,7 +143,8 @@ class Runner:
             for f in as_completed(futures):
                 yield index[f.key], f.result()
             return
-        futures = {self.backend.submit(fn, *args): i for i, args in enumerate(tasks)}
+        with _main_module_hidden() if self.own_pool else _nothing():
+            futures = {self.backend.submit(fn, *args): i for i, args in enumerate(tasks)}
         for f in futures_as_completed(futures):
             yield futures[f], f.result()
 
@@ -160,7 +187,7 @@ def open_runner(executor: Any = "local", workers: int | None = None) -> Iterator
                 max_workers=n, mp_context=multiprocessing.get_context("spawn")
             )
             try:
-                yield Runner(pool, "futures")
+                yield Runner(pool, "futures", own_pool=True)
             finally:
                 pool.shutdown(wait=True, cancel_futures=True)
         return
@@ -185,6 +212,11 @@ def open_runner(executor: Any = "local", workers: int | None = None) -> Iterator
         f"executor must be 'local', 'serial', a scheduler address like tcp://HOST:PORT, a "
         f"distributed.Client or a concurrent.futures.Executor, got {executor!r}"
     )
+
+
+@contextmanager
+def _nothing() -> Iterator[None]:
+    yield
 
 
 # -- the store ---------------------------------------------------------------------------------
@@ -296,8 +328,9 @@ def sweep(
     :func:`sailsim.stability.frozen_eigenvalues`; with "symmetric" (what "auto" picks for the
     full sail) branches are tracked within their class.
 
-    Each task is one chunk, :func:`sailsim.stability.track_line` itself: a pool worker
-    imports only the model and the stability module (not xarray), so it starts quickly.
+    Each task is one chunk, :func:`sailsim.stability.track_blocks` on plain arrays (the
+    block constants and each point's coefficients): a pool worker imports only NumPy, SciPy
+    and sailsim.stability (not the model, config or xarray), so it starts quickly.
     """
     if chunk_size < 1:
         raise ValueError(f"chunk_size must be >= 1, got {chunk_size}")
@@ -313,7 +346,8 @@ def sweep(
         raise ValueError(f"track must be one of {', '.join(SWEEP_DIMS)}, got {track!r}")
     others = [d for d in SWEEP_DIMS if d != track]
     fm = frozen_model(model)
-    solver = resolved_method(fm, method)
+    problem = block_problem(fm, method)
+    solver = "symmetric" if problem.symmetric else "dense"
     chunks = _make_chunks(axes, others, track, chunk_size)
     n_lines = int(np.prod([axes[d].size for d in others]))
     store_obj = store if isinstance(store, SweepStore) or store is None else SweepStore(store)
@@ -335,8 +369,8 @@ def sweep(
     try:
         if missing:
             with open_runner(executor, workers) as runner:
-                tasks = [(fm, c.points, solver) for c, _ in missing]
-                for i, part in runner.unordered(track_line, tasks):
+                tasks = [(problem, point_coefficients(fm, c.points)) for c, _ in missing]
+                for i, part in runner.unordered(track_blocks, tasks):
                     chunk, key = missing[i]
                     parts[chunk.line, chunk.start] = part
                     if store_obj is not None:
