@@ -18,7 +18,7 @@ import subprocess
 import threading
 from pathlib import Path
 
-HARNESS = b"""<!DOCTYPE html><html><body>
+HARNESS = b"""<!DOCTYPE html><html><head><link rel="icon" href="data:,"></head><body>
 <iframe id=f src="/index.html" style="width:1200px;height:900px"></iframe>
 <script>
 const f = document.getElementById('f');

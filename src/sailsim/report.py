@@ -154,6 +154,7 @@ def _fmt(value: Any) -> str:
 _PAGE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
+<link rel="icon" href="data:,">
 <title>sailsim reproduction report</title>
 <style>
 body {{ font-family: Georgia, 'Times New Roman', serif; max-width: 62rem; margin: 2rem auto;
@@ -271,7 +272,11 @@ def stage_modal(rb: ReportBuilder) -> None:
         "L0 = L, boom preload neglected, n_B = 4, n_M = 16. sailsim lands a few per cent above "
         "the paper's quasi-modal row (Rayleigh–Ritz upper bound) with the same degenerate pairs; "
         "the model was not tuned toward the published numbers.",
-        fmt=lambda v: f"{v:.5f}" if isinstance(v, float | np.floating) and abs(v) < 1 else _fmt(v),
+        fmt=lambda v: (
+            (f"{v:.5f}" if abs(v) < 1 else f"{v:.2f}")
+            if isinstance(v, float | np.floating)
+            else _fmt(v)
+        ),
     )
     rows = []
     for k in (4, 6, 8):
