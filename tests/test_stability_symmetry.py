@@ -15,6 +15,7 @@ from sailsim.stability import (
     NO_CLASS,
     critical_prestress,
     cyclic_reduction,
+    distinct_indices,
     first_order_matrix,
     frozen_eigenvalues,
     frozen_model,
@@ -179,3 +180,16 @@ def test_track_line_dense_and_symmetric_agree_on_a_simple_branch(model):
     dense = track_line(model, pts, method="dense").eigenvalues
     radius = np.abs(dense).max()
     np.testing.assert_allclose(sym[:, 0], dense[:, 0], atol=1e-9 * radius)
+
+
+def test_symmetric_tracking_has_no_jump_at_the_fig5_point(model):
+    """Regression for the dense Fig. 5 jump (L = 60 m, L̇ = 0.7 m/s, λ2 from 5.4 + 20.1i to
+    −23 + 49i [1e-3/s] between 100 and 105 Pa; module docstring): tracked within their
+    classes, the branches of the first six distinct eigenvalues move by ≤ 1.3e-3/s per 5 Pa
+    step over 100–230 Pa (measured; the jump was 40e-3/s). Bound 5e-3/s: 4× the smooth steps,
+    8× below the jump. The crossings of the real axis (≈ 320 Pa) lie outside the range."""
+    sigmas = np.linspace(100.0, 500.0, 81)[:27]
+    lam = track_line(model, [(60.0, 0.7, s, LIGHT) for s in sigmas]).eigenvalues
+    picks = distinct_indices(lam[0], 6)
+    steps = np.abs(np.diff(lam[:, picks], axis=0))
+    assert steps.max() < 5e-3, steps.max(axis=0)

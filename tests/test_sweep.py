@@ -127,6 +127,15 @@ def test_cli_eigs_and_sweep_with_output_and_plot(cli, tmp_path):
     assert res.exit_code == 0, res.stderr
     out = json.loads(res.stdout)
     assert len(out["eigenvalues"]) == 3 and out["stable"] is False
+    assert out["method"] == "symmetric"  # the full sail's default (auto)
+    assert {e["symmetry_class"] for e in out["eigenvalues"]} <= {0, 1, 2, 3}
+    res = cli("stability", "eigs", "--length", "100", "--rate", "0.7", "--prestress", "150",
+              "--count", "3", "--json", "--method", "dense")  # fmt: skip
+    dense = json.loads(res.stdout)
+    assert dense["method"] == "dense" and dense["eigenvalues"][0]["symmetry_class"] == -1
+    # the same eigenvalue to 1e-9 of the spectral radius (2.4 rad/s here), the tolerance of
+    # tests/test_stability_symmetry.py (measured 5e-15)
+    assert abs(dense["eigenvalues"][0]["real"] - out["eigenvalues"][0]["real"]) < 2.4e-9
     nc, png = tmp_path / "s.nc", tmp_path / "s.png"
     res = cli("stability", "sweep", "--param", "prestress", "--from", "100", "--to", "300",
               "--num", "3", "--rates", "0.5,0.7", "--lengths", "60,100", "--out", nc,
@@ -159,6 +168,7 @@ def test_cli_boundary(cli, tmp_path):
         (("critical", "--case", "medium"), "--case = 'medium'"),
         (("eigs", "--length", "-3"), "--length = -3.0"),
         (("sweep", "--scheduler", "localhost:8786", "--num", "2"), "--scheduler"),
+        (("eigs", "--method", "qz"), "--method = 'qz'"),
     ],
 )
 def test_cli_bad_input_is_one_line_exit_2(cli, args, message):

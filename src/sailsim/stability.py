@@ -32,10 +32,19 @@ x̃ = [q̇/|λ|; q] = [(λ/|λ|) q̂; q̂], and the inner product is the mass-we
   balanced, their overlap is |cos arg λ| (≈ 0 for a lightly damped pair).
 
 A branch's overlap with itself at the next point stays ≈ 1. Exactly degenerate pairs (the
-full sail's symmetric pairs) have an arbitrary basis at every point; they are matched as a
-pair, and which twin is which does not change the eigenvalues. Where a conjugate pair meets
-on the real axis (an exceptional point, where the frequency vanishes) the two vectors
-coalesce and no continuity criterion can tell them apart.
+full sail's symmetric pairs, classes k = 1 and 3 below) have an arbitrary basis at every point
+in the dense solve; they are matched as a pair, and which twin is which does not change the
+eigenvalues. But the arbitrary twins are rounding-dependent mixtures of the two classes, and
+at high rates the modes are far from M-orthogonal (G ≠ 0): such a mixture can overlap a
+*different* mode of the same two classes about as strongly as its own continuation, and the
+assignment then hands the twin to that branch. This is the jump of the dense Fig. 5 sweep at
+L = 60 m, L̇ = 0.7 m/s, λ2, 100 → 105 Pa (5.4 + 20.1i → −23.0 + 49.3i, in 1e-3/s; the twins
+overlap their continuation by 0.78–0.95 and the other mode by 0.62–0.71, depending on the
+rounding: the jump appeared with single-threaded BLAS only). The symmetric method solves
+each class on its own, where these eigenvalues are simple and their vectors determined, so
+it does not occur there. Where a conjugate pair meets on the real axis (an exceptional
+point, where the frequency vanishes) the two vectors coalesce and no continuity criterion
+can tell them apart (nor which real eigenvalue continues which complex branch).
 
 Cyclic symmetry (``method="symmetric"``, the default for the full sail through "auto").
 The full sail is invariant under the 90° rotation that maps boom a→b→c→d→a and quadrant

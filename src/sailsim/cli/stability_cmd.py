@@ -20,6 +20,8 @@ stability_app = typer.Typer(
 app.add_typer(stability_app, name="stability")
 
 PRESET_HELP = f"built-in preset: {', '.join(cfg.PRESETS)} (default paper-stability)"
+METHOD_HELP = ("eigen-solver: auto (cyclic-symmetry reduced for the full sail, else dense), "
+               "symmetric or dense")  # fmt: skip
 SWEEP_PARAMS = {"prestress": "prestress", "rate": "rate", "length": "length",
                 "membrane-density": "membrane_density"}  # fmt: skip
 
@@ -65,6 +67,12 @@ def _range(option: str, text: str) -> np.ndarray:
     if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo or lo < 0 or num < 2:
         raise ConfigError(f"{option} = {text!r}: need 0 <= FROM < TO and NUM >= 2")
     return np.linspace(lo, hi, num)
+
+
+def _method(method: str) -> str:
+    if method not in ("auto", "symmetric", "dense"):
+        raise ConfigError(f"--method = {method!r}: expected auto, symmetric or dense")
+    return method
 
 
 def _positive(option: str, value: float | None) -> float | None:
@@ -122,6 +130,7 @@ def eigs_command(
     ),
     case: str | None = typer.Option(None, help="stability case (light, heavy, …)"),
     count: int = typer.Option(6, help="how many distinct eigenvalues to print"),
+    method: str = typer.Option("auto", help=METHOD_HELP),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ) -> None:
     """Frozen eigenvalues at one (L, L̇, σ̄): the first COUNT distinct ones by descending real
@@ -141,25 +150,36 @@ def eigs_command(
     sigma = conf.membrane.tip_prestress_pa if sigma is None else sigma
     mu = _positive("--membrane-density", membrane_density)
     mu = mu or (chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2)
-    fe = frozen_eigenvalues(_model(conf), L, rate, sigma, membrane_density=mu)
-    picked = fe.distinct(count)
+    try:
+        fe = frozen_eigenvalues(_model(conf), L, rate, sigma, membrane_density=mu,
+                                method=_method(method))  # fmt: skip
+    except ValueError as exc:
+        raise SailsimError(str(exc)) from None
+    from ..stability import distinct_indices
+
+    index = distinct_indices(fe.eigenvalues, count)
+    picked, classes = fe.eigenvalues[index], fe.symmetry_class[index]
     scale = float(np.abs(fe.eigenvalues).max())
     stable = fe.growth_rate <= GROWTH_RTOL * scale
     if as_json:
         echo_json({
             "length_m": L, "rate_m_s": rate, "prestress_pa": sigma,
             "membrane_density_kg_m2": mu, "growth_rate_1_s": fe.growth_rate, "stable": stable,
-            "eigenvalues": [{"real": float(v.real), "imag": float(v.imag)} for v in picked],
-            "count_total": int(fe.eigenvalues.size),
+            "eigenvalues": [{"real": float(v.real), "imag": float(v.imag),
+                             "symmetry_class": int(k)}
+                            for v, k in zip(picked, classes, strict=True)],
+            "count_total": int(fe.eigenvalues.size), "method": fe.method,
         })  # fmt: skip
         return
     typer.echo(
         f"{conf.name}: L = {L:g} m, L̇ = {rate:g} m/s, σ̄ = {sigma:g} Pa, "
         f"μ = {mu:g} kg/m², L0 = L, L̈ = 0; {fe.eigenvalues.size} eigenvalues"
     )
-    typer.echo(f"{'#':>3}  {'Re λ [1/s]':>13}  {'Im λ [rad/s]':>13}  {'f [Hz]':>11}")
-    for i, v in enumerate(picked, 1):
-        typer.echo(f"{i:>3}  {v.real:13.5e}  {v.imag:13.6f}  {v.imag / (2 * np.pi):11.6f}")
+    typer.echo(f"{'#':>3}  {'Re λ [1/s]':>13}  {'Im λ [rad/s]':>13}  {'f [Hz]':>11}  k")
+    for i, (v, k) in enumerate(zip(picked, classes, strict=True), 1):
+        cls = "-" if k < 0 else str(k)
+        typer.echo(f"{i:>3}  {v.real:13.5e}  {v.imag:13.6f}  {v.imag / (2 * np.pi):11.6f}  "
+                   f"{cls}")  # fmt: skip
     verdict = "stable" if stable else "UNSTABLE"
     typer.echo(f"max Re λ = {fe.growth_rate:.4e} 1/s: {verdict}")  # fmt: skip
 
@@ -198,6 +218,7 @@ def sweep_command(
     workers: int | None = typer.Option(
         None, help="local worker processes (default: every core; 1 = in this process)"
     ),
+    method: str = typer.Option("auto", help=METHOD_HELP),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ) -> None:
     """Frozen eigenvalues over a grid, branches tracked along --param (Figs. 5–6)."""
@@ -241,7 +262,8 @@ def sweep_command(
         raise SailsimError(f"--out = {str(out)!r}: directory {str(out.parent)!r} does not exist")
     try:
         ds = sweep(_model(conf), **kw, track=name, executor=_executor(conf, scheduler, workers),
-                   workers=workers, store=store, progress=_show_progress(quiet))  # fmt: skip
+                   workers=workers, store=store, progress=_show_progress(quiet),
+                   method=_method(method))  # fmt: skip
     except ValueError as exc:
         raise SailsimError(str(exc)) from None
     ds.attrs["config"] = conf.to_toml()
@@ -286,6 +308,7 @@ def critical_command(
     ),
     to: float | None = typer.Option(None, help="search to [Pa]"),
     num: int | None = typer.Option(None, help="bracketing grid points"),
+    method: str = typer.Option("auto", help=METHOD_HELP),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ) -> None:
     """Critical tip prestress: the largest σ̄ below which some eigenvalue has Re λ > 0."""
@@ -310,8 +333,11 @@ def critical_command(
     from ..sweep import open_runner
 
     with open_runner("local", workers=1) as runner:
-        task = (_model(conf), L, rate, mu, (lo, hi), n, crit.tolerance_pa)
-        (d,) = runner.map(_critical_prestress_task, [task])
+        task = (_model(conf), L, rate, mu, (lo, hi), n, crit.tolerance_pa, _method(method))
+        try:
+            (d,) = runner.map(_critical_prestress_task, [task])
+        except ValueError as exc:
+            raise SailsimError(str(exc)) from None
     if as_json:
         echo_json({
             "critical_prestress_pa": d["critical_prestress_pa"], "kind": d["kind"],
