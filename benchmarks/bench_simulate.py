@@ -1,13 +1,16 @@
 """Benchmark: sailsim's deployment simulation against a straightforward NumPy Newmark loop.
 
 The paper's asymmetric light case (paper-deployment preset: 80 DOF, Δt = 1e-4 s, 10 → 15 m
-over 15 s, 150 000 steps). (a) sailsim.simulate (structured numba kernel; compile time
-measured apart), (b) a NumPy loop that assembles M, G, K from the model's constants each step
-and calls numpy.linalg.solve. Both run in this process; the tip histories are compared on the
-baseline's steps. ``--steps N`` shortens the baseline (its time is extrapolated per step);
-sailsim always runs the full case unless ``--sailsim-steps`` says otherwise.
+over 15 s, 150 000 steps). (a) sailsim.simulate with its default method (the C4-symmetric
+Fourier kernel; compile time measured apart), (b) the structured kernel in system coordinates
+(method="structured"), (c) a NumPy loop that assembles M, G, K from the model's constants each
+step and calls numpy.linalg.solve. All run in this process; the tip histories are compared
+pairwise on the baseline's steps. ``--steps N`` shortens the baseline (its time is
+extrapolated per step); the kernels always run the full case unless ``--sailsim-steps`` says
+otherwise. Timings on a shared machine are noisy: the kernels run ``--repeat`` times,
+interleaved, and min and spread are printed.
 
-    python benchmarks/bench_simulate.py [--steps 20000] [--repeat 3]
+    python benchmarks/bench_simulate.py [--steps 20000] [--repeat 5]
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=150_000, help="baseline steps")
     parser.add_argument("--sailsim-steps", type=int, default=150_000)
-    parser.add_argument("--repeat", type=int, default=3, help="timed sailsim runs (best kept)")
+    parser.add_argument("--repeat", type=int, default=5, help="timed runs of each kernel")
     args = parser.parse_args()
 
     conf = cfg.load_preset("paper-deployment")
@@ -63,17 +66,24 @@ def main() -> None:
     init = initial_state_from_config(model, dep)
     dt, every = dep.time_step_s, dep.output_every
     run = dict(time_step=dt, output_every=every)
+    methods = {"sailsim": "auto", "structured": "structured"}
 
-    t0 = time.perf_counter()
-    simulate(model, profile, init, duration=2 * every * dt, **run)  # compile or load cache
-    warmup = time.perf_counter() - t0
-
-    times = []
-    for _ in range(args.repeat):
+    warmup = {}
+    for label, method in methods.items():
         t0 = time.perf_counter()
-        ds = simulate(model, profile, init, duration=args.sailsim_steps * dt, **run)
-        times.append(time.perf_counter() - t0)
-    fast = min(times)
+        simulate(model, profile, init, duration=2 * every * dt, method=method, **run)
+        warmup[label] = time.perf_counter() - t0  # compile or load the cache
+
+    times = {label: [] for label in methods}
+    results = {}
+    for _ in range(args.repeat):
+        for label, method in methods.items():
+            t0 = time.perf_counter()
+            ds = simulate(model, profile, init, duration=args.sailsim_steps * dt, method=method,
+                          **run)  # fmt: skip
+            times[label].append(time.perf_counter() - t0)
+            results[label] = ds
+    ds = results["sailsim"]
 
     t0 = time.perf_counter()
     base_tips = numpy_newmark(model, profile, init.displacement, init.velocity, dt, args.steps,
@@ -81,21 +91,31 @@ def main() -> None:
     base = time.perf_counter() - t0
     base_full = base / args.steps * args.sailsim_steps
 
-    n = min(len(base_tips), ds.sizes["time"])
-    ours = ds.tip_deflection.values[:n]
-    gap = np.abs(ours - base_tips[:n]).max() / np.abs(base_tips[:n]).max()
-
-    print(f"case: paper-deployment (light), {model.size} DOF, dt = {dt:g} s")
-    print(f"sailsim first call (numba compile or cache load): {warmup:.2f} s")
-    runs = ", ".join(f"{x:.3f}" for x in times)
-    per_step = fast / args.sailsim_steps * 1e6
-    print(
-        f"sailsim {args.sailsim_steps} steps: best {fast:.3f} s of {runs}; {per_step:.2f} µs/step"
-    )
+    print(f"case: paper-deployment (light), {model.size} DOF, dt = {dt:g} s, "
+          f"solver: {ds.attrs['solver']}")  # fmt: skip
+    for label in methods:
+        t = np.array(times[label])
+        print(
+            f"{label:10s} {args.sailsim_steps} steps: min {t.min():.3f} s, median "
+            f"{np.median(t):.3f}, max {t.max():.3f} ({args.repeat} runs); "
+            f"{t.min() / args.sailsim_steps * 1e6:.2f} µs/step; first call {warmup[label]:.2f} s"
+        )
     print(f"numpy baseline {args.steps} steps: {base:.2f} s ({base / args.steps * 1e6:.1f} "
           f"µs/step); extrapolated to {args.sailsim_steps}: {base_full:.1f} s")  # fmt: skip
-    print(f"speed-up: {base_full / fast:.1f}x")
-    print(f"tip histories over {n} samples: max |difference| / max |tip| = {gap:.2e}")
+    fast, struct = min(times["sailsim"]), min(times["structured"])
+    print(f"speed-up over numpy: sailsim {base_full / fast:.1f}x, structured "
+          f"{base_full / struct:.1f}x; sailsim over structured {struct / fast:.2f}x")  # fmt: skip
+
+    n = min(len(base_tips), ds.sizes["time"])
+    tips = {label: r.tip_deflection.values[:n] for label, r in results.items()}
+    tips["numpy"] = base_tips[:n]
+    peak = np.abs(tips["numpy"]).max()
+    labels = list(tips)
+    for i, x in enumerate(labels):
+        for y in labels[i + 1 :]:
+            gap = np.abs(tips[x] - tips[y]).max() / peak
+            print(f"tip histories {x} vs {y} over {n} samples: max |difference| / max |tip| "
+                  f"= {gap:.2e}")  # fmt: skip
     peak_c = float(np.abs(ds.tip_deflection.sel(boom="c")).max())
     print(f"peak |tip c| = {peak_c:.6g} m; energy {float(ds.energy[0]):.6g} J at t = 0, "
           f"{float(ds.energy[-1]):.6g} J at t = {float(ds.time[-1]):g} s")  # fmt: skip

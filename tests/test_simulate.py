@@ -68,7 +68,7 @@ def test_structured_kernel_equals_dense_direct_solve(paper):
     _, model, initial = paper
     profile = CosineProfile(10.0, 12.0, 2.0)  # fast deployment: every term of G, K active
     kw = dict(time_step=5e-4, duration=1.0, output_every=100)
-    fast = simulate(model, profile, initial, **kw)
+    fast = simulate(model, profile, initial, method="structured", **kw)
     dense = simulate(model, profile, initial, method="dense", **kw)
     scale = float(np.abs(dense.q).max())
     np.testing.assert_allclose(fast.q, dense.q, rtol=0, atol=1e-9 * scale)

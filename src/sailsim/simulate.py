@@ -29,8 +29,10 @@ from .initial import InitialState, initial_state_from_config
 from .kernels import newmark as kernels
 from .model import CONSTANT_NAMES, SailModel
 from .profiles import Profile, profile_from_config
+from .symmetry import CyclicSymmetry, is_block_circulant, sail_cyclic_symmetry
 
-Method = Literal["structured", "dense"]
+Method = Literal["auto", "symmetric", "structured", "dense"]
+METHODS = ("auto", "symmetric", "structured", "dense")
 
 _EXPECTED_SLOTS = ("aa", "ab", "bb", "tension", "boom_mass", "boom_gyro", "boom_transport",
                    "boom_preload", "boom_bending")  # fmt: skip
@@ -99,6 +101,106 @@ def _lift(data: SailKernelData, n: int) -> tuple[np.ndarray, np.ndarray]:
             s = slice(b * nb, (b + 1) * nb)
             out[k, quad.shape[0] :, s, s] += data.boom_weight[b][:, None, None] * boom
     return out[0], out[1]
+
+
+@dataclass(frozen=True)
+class SymmetricKernelData:
+    """What :func:`newmark_sail_c4` needs: the distinct local constants (membrane-first local
+    order) with the maps from the model's coefficient slots, and the sector structure."""
+
+    symmetry: CyclicSymmetry
+    quad_const: np.ndarray  # (n_d, ñ, ñ)
+    quad_slots: tuple[np.ndarray, np.ndarray]  # distinct index of slot c in M/K, in G
+    boom_const: np.ndarray  # (n_e, n_B, n_B), boom weights included
+    boom_slots: tuple[np.ndarray, np.ndarray]
+
+    def coefficients(self, c_m, c_g, c_k):
+        """Per-step coefficients (n, 3, n_d) and (n, 3, n_e) of the distinct constants in
+        M, G and K, from the model's (c_M, c_G, c_K) (n, 9)."""
+        n_qc = self.quad_slots[0].size
+        out = []
+        parts = ((self.quad_const, self.quad_slots, slice(0, n_qc)),
+                 (self.boom_const, self.boom_slots, slice(n_qc, None)))  # fmt: skip
+        for const, (mk, g), sl in parts:
+            coef = np.zeros((c_m.shape[0], 3, const.shape[0]))
+            coef[:, 0, mk] = c_m[:, sl]
+            coef[:, 1, g] = c_g[:, sl]
+            coef[:, 2, mk] = c_k[:, sl]
+            out.append(coef)
+        return out[0], out[1]
+
+    def to_fourier(self, x: np.ndarray) -> np.ndarray:
+        """System-ordered real (…, n̄) → the kernel's flat layout (…, 4m): rows of the
+        sector index, columns [x̂_0, x̂_2, Re x̂_1, Im x̂_1]."""
+        xh = self.symmetry.fourier(x)  # (…, 4, m)
+        cols = np.stack([xh[..., 0, :].real, xh[..., 2, :].real, xh[..., 1, :].real,
+                         xh[..., 1, :].imag], axis=-1)  # fmt: skip
+        return np.ascontiguousarray(cols.reshape(*cols.shape[:-2], -1))
+
+    def from_fourier(self, flat: np.ndarray) -> np.ndarray:
+        """Inverse of :meth:`to_fourier` (x̂_3 = conj x̂_1 for real data)."""
+        m = self.symmetry.sector_size
+        cols = np.asarray(flat).reshape(*flat.shape[:-1], m, 4)
+        k1 = cols[..., 2] + 1j * cols[..., 3]
+        xh = np.stack([cols[..., 0] + 0j, k1, cols[..., 1] + 0j, k1.conj()], axis=-2)
+        return self.symmetry.inverse_fourier(xh)
+
+
+def symmetric_kernel_data(model: SailModel, local: SailKernelData | None = None):
+    """The data of the Fourier-space kernel, or None when the 4-fold rotational symmetry
+    does not hold exactly (layout not cyclic, booms weighted differently, or constants not
+    block-circulant to 1e-12). Also checks that the kernel's folding of the local constants
+    reproduces the Fourier blocks of the model's lifted constants (1e-13 relative)."""
+    sym = sail_cyclic_symmetry(model.layout, model.boom_modes, model.membrane_modes)
+    if sym is None or sym.sectors != 4:
+        return None
+    local = sail_kernel_data(model) if local is None else local
+    w = local.boom_weight
+    if not (w == w[0]).all():
+        return None
+    stacks = (model.constants.stack, model.gyroscopic_constants())
+    if not all(is_block_circulant(sym.matrix_to_sectors(U), 4) for U in stacks):
+        return None
+    nb, nm = model.boom_modes, model.membrane_modes
+    omega = np.array([1.0, 1j, -1.0, -1j])  # ω^k, k = 0 … 3
+    b1, b2, mm = slice(0, nb), slice(nb, 2 * nb), slice(2 * nb, 2 * nb + nm)
+    for U, A, boom in zip(stacks, (local.quad_mk, local.quad_g), (local.boom_mk, local.boom_g),
+                          strict=True):  # fmt: skip
+        ref = sym.blocks(U, check=False)  # (9, 4, m, m)
+        n_qc = A.shape[0]
+        fold = np.zeros_like(ref)
+        for k in range(4):
+            wk, wk_ = omega[k], omega[-k]
+            fold[:n_qc, k, :nb, :nb] = (A[:, b1, b1] + A[:, b2, b2] + wk * A[:, b1, b2]
+                                        + wk_ * A[:, b2, b1])  # fmt: skip
+            fold[:n_qc, k, :nb, nb:] = A[:, b1, mm] + wk_ * A[:, b2, mm]
+            fold[:n_qc, k, nb:, :nb] = A[:, mm, b1] + wk * A[:, mm, b2]
+            fold[:n_qc, k, nb:, nb:] = A[:, mm, mm]
+            fold[n_qc:, k, :nb, :nb] = w[0][:, None, None] * boom
+        scale = np.abs(ref).max(axis=(1, 2, 3), keepdims=True) + 1e-300
+        if (np.abs(fold - ref) / scale).max() > 1e-13:
+            return None
+    order = np.r_[2 * nb : 2 * nb + nm, 0 : 2 * nb]  # membrane first, then the boom pair
+    quad, quad_slots = _distinct(local.quad_mk[:, order[:, None], order[None, :]],
+                                 local.quad_g[:, order[:, None], order[None, :]])  # fmt: skip
+    boom, boom_slots = _distinct(w[0][:, None, None] * local.boom_mk,
+                                 w[0][:, None, None] * local.boom_g)  # fmt: skip
+    return SymmetricKernelData(sym, quad, quad_slots, boom, boom_slots)
+
+
+def _distinct(mk: np.ndarray, g: np.ndarray):
+    """The stack of distinct matrices among ``mk`` (M/K slots) and ``g`` (G slots, equal to
+    mk except for the skew gyroscopic slots), with each slot's index into it."""
+    mats = list(mk)
+    g_index = []
+    for c in range(g.shape[0]):
+        if np.array_equal(g[c], mk[c]):
+            g_index.append(c)
+        else:
+            g_index.append(len(mats))
+            mats.append(g[c])
+    stack = np.ascontiguousarray(np.stack(mats))
+    return stack, (np.arange(mk.shape[0]), np.array(g_index))
 
 
 def coefficient_series(model: SailModel, length, rate, acceleration):
@@ -179,7 +281,7 @@ def simulate(
     output_every: int = 100,
     beta: float = 0.25,
     gamma: float = 0.5,
-    method: Method = "structured",
+    method: Method = "auto",
     progress: Callable[[int], None] | None = None,
     config_toml: str | None = None,
 ) -> xr.Dataset:
@@ -192,7 +294,10 @@ def simulate(
         final length afterwards). The run ends at the last output instant ≤ duration.
     output_every : save every N-th step (t = 0 is always saved)
     beta, gamma : Newmark parameters (average acceleration ¼, ½ is unconditionally stable)
-    method : "structured" (fast exact block elimination) or "dense" (LAPACK reference)
+    method : "symmetric" (Fourier blocks of the 4-fold rotational symmetry, the fastest),
+        "structured" (exact block elimination in system coordinates), "dense" (LAPACK
+        reference) or "auto" (default: "symmetric" where the sail has the symmetry, else
+        "structured"); all equal the dense direct solve to solver precision
     progress : called with the number of steps done after each chunk
     config_toml : the resolved configuration, stored as the ``config`` attribute
 
@@ -205,8 +310,8 @@ def simulate(
         raise SailsimError(f"output_every = {output_every!r} must be an integer >= 1")
     if not (0 < beta <= 0.5 and 0.5 <= gamma <= 1.0):
         raise SailsimError(f"Newmark beta = {beta}, gamma = {gamma}: need 0 < β ≤ ½ ≤ γ ≤ 1")
-    if method not in ("structured", "dense"):
-        raise SailsimError(f"method = {method!r}: expected 'structured' or 'dense'")
+    if method not in METHODS:
+        raise SailsimError(f"method = {method!r}: expected one of {', '.join(METHODS)}")
     n_steps = int(math.floor(duration / dt * (1 + 1e-12)))
     n_samples = n_steps // output_every
     if n_samples < 1:
@@ -231,9 +336,19 @@ def simulate(
     out_v = np.empty((n_samples + 1, n))
     out_q[0], out_v[0] = q, v
 
-    if method == "structured":
+    if method in ("auto", "symmetric", "structured"):
         kd = sail_kernel_data(model)
-    else:
+    if method in ("auto", "symmetric"):
+        sd = symmetric_kernel_data(model, kd)
+        if sd is None and method == "symmetric":
+            raise SailsimError(
+                f"method = 'symmetric' needs the 4-fold rotational symmetry of the full sail; "
+                f"layout {model.layout.name!r} does not have it (use 'auto' or 'structured')"
+            )
+        method = "structured" if sd is None else "symmetric"
+    if method == "symmetric":
+        q, v, a = sd.to_fourier(q), sd.to_fourier(v), sd.to_fourier(a)
+    elif method == "dense":
         stack, stack_g = model.constants.stack, model.gyroscopic_constants()
         no_force = np.zeros((0, n))
 
@@ -245,7 +360,17 @@ def simulate(
         c_m, c_g, c_k = coefficient_series(model, *profile.evaluate(t_next))
         k = m // output_every
         view_q, view_v = out_q[saved : saved + k], out_v[saved : saved + k]
-        if method == "structured":
+        if method == "symmetric":
+            four_q, four_v = np.empty((k, n)), np.empty((k, n))
+            quad_coef, boom_coef = sd.coefficients(c_m, c_g, c_k)
+            steps, status = kernels.newmark_sail_c4(
+                sd.quad_const, quad_coef, sd.boom_const, boom_coef, dt, beta, gamma, q, v, a,
+                output_every, four_q, four_v,
+            )  # fmt: skip
+            got = steps // output_every
+            view_q[:got] = sd.from_fourier(four_q[:got])
+            view_v[:got] = sd.from_fourier(four_v[:got])
+        elif method == "structured":
             steps, status = kernels.newmark_sail(
                 kd.quad_mk, kd.quad_g, kd.boom_mk, kd.boom_g, kd.boom_weight, kd.quad_dofs,
                 c_m, c_g, c_k, dt, beta, gamma, q, v, a, output_every, view_q, view_v,
@@ -266,7 +391,7 @@ def simulate(
         "newmark_beta": float(beta),
         "newmark_gamma": float(gamma),
         "steps": int(done),
-        "solver": "block Schur elimination (exact)" if method == "structured" else "dense LAPACK",
+        "solver": _SOLVERS[method],
         "profile": profile.describe(),
     }
     ds = _dataset(model, profile, out_q[:saved], out_v[:saved], output_every * dt, attrs,
@@ -282,6 +407,13 @@ def simulate(
         ds.attrs.update(complete=0, status=f"incomplete: {message}")
         raise SimulationError(message, ds)
     return ds
+
+
+_SOLVERS = {
+    "symmetric": "C4 block Fourier transform, block Schur elimination (exact)",
+    "structured": "block Schur elimination (exact)",
+    "dense": "dense LAPACK",
+}
 
 
 def _check_positive(name: str, value, unit: str) -> float:
@@ -375,7 +507,7 @@ def simulate_config(
     conf,
     *,
     base_dir: str | Path | None = None,
-    method: Method = "structured",
+    method: Method = "auto",
     progress: Callable[[int], None] | None = None,
     model: SailModel | None = None,
 ) -> xr.Dataset:

@@ -421,3 +421,225 @@ def newmark_sail(
             out_v[saved] = v
             saved += 1
     return n_steps, OK
+
+
+@jit
+def _combine_flat(out, coef, stack):
+    """out = Σ_c coef[c] stack[c] over flat (contiguous) arrays, zero coefficients skipped."""
+    for j in range(out.shape[0]):
+        out[j] = 0.0
+    for c in range(stack.shape[0]):
+        w = coef[c]
+        if w != 0.0:
+            stack_c = stack[c]
+            for j in range(out.shape[0]):
+                out[j] += w * stack_c[j]
+
+
+@jit
+def _solve_small(Z, piv, b):
+    """Solve the small (real or complex) system Z x = b in place; False when singular."""
+    if lu_factor(Z, piv) == 0.0:
+        return False
+    lu_solve(Z, piv, b)
+    return True
+
+
+@jit
+def newmark_sail_c4(
+    quad_const, quad_coef, boom_const, boom_coef, dt, beta, gamma, q, v, a, out_every, out_q,
+    out_v,
+):  # fmt: skip
+    """Newmark kernel for the 4-fold rotationally symmetric sail, in Fourier coordinates.
+
+    The state is the block DFT over the four sectors [p_boom s, q_quadrant s] (see
+    :mod:`sailsim.symmetry`), stored (m, 4) row-major in the flat arrays q, v, a
+    (m = n_B + n_M, rows [boom modes, membrane modes]): column 0 is x̂_0, 1 is x̂_2, 2 and 3
+    are Re x̂_1 and Im x̂_1 (x̂_3 = conj x̂_1 for real data, so it is not integrated). Each
+    Fourier block k is solved exactly on its own, but all blocks share the local quadrant
+    matrix A (local order [first boom, second boom, membrane]): with the local vector
+    y_k = [p̂_k, ω^k p̂_k, q̂_k] (ω = i) and r = A y_k, block k's matrix acts as
+
+        (Â_k x̂)_boom = r_1 + ω^{-k} r_2 + B p̂_k,    (Â_k x̂)_membrane = r_3
+
+    (B: the boom-only constants). The membrane block of every Â_k is the local membrane
+    block, so one elimination of the membrane pivots of the local effective matrix (with the
+    four real load columns appended) serves every block. It leaves the Schur blocks Z_ij of
+    the local boom pair; block k's boom system is Z_11 + Z_22 + B_S + ω^k Z_12 + ω^{-k} Z_21
+    (n_B × n_B, complex for k = 1), and a back-substitution gives the membrane part.
+
+    quad_const : (n_d, ñ, ñ) distinct local quadrant constants, local order
+                 [membrane (n_M), first boom (n_B), second boom (n_B)]
+    quad_coef  : (n_steps, 3, n_d) their coefficients in M, G and K at t_{n+1}
+    boom_const : (n_e, n_B, n_B) distinct boom constants; boom_coef (n_steps, 3, n_e) likewise
+    out_q, out_v : (n_out, 4 m) samples of q, q̇ in the same Fourier layout
+    Returns ``(steps_done, status)`` as the other kernels.
+    """
+    n_steps = quad_coef.shape[0]
+    n_d = quad_const.shape[0]
+    n_e = boom_const.shape[0]
+    nt = quad_const.shape[1]
+    nb = boom_const.shape[1]
+    n2 = 2 * nb
+    nm = nt - n2
+    ms = nb + nm
+    nc = 4
+    o1 = nm
+    o2 = nm + nb
+    bdt2 = beta * dt * dt
+    gdt = gamma * dt
+    quad_flat = quad_const.reshape((n_d, nt * nt))
+    boom_flat = boom_const.reshape((n_e, nb * nb))
+
+    q_star = np.empty(nc * ms)
+    v_star = np.empty(nc * ms)
+    a_new = np.empty(nc * ms)
+    qs = q_star.reshape((ms, nc))
+    vs = v_star.reshape((ms, nc))
+    an = a_new.reshape((ms, nc))
+    Ml = np.empty((nt, nt))
+    Gl = np.empty((nt, nt))
+    Kl = np.empty((nt, nt))
+    A = np.empty((nt, nt + nc))  # [S_local | four real load columns]
+    piv = np.empty(nm, dtype=np.int64)
+    XT = np.empty((nc, nt))  # local q* of the four columns, one row each
+    VT = np.empty((nc, nt))
+    Bm = np.empty((nb, nb))
+    Bg = np.empty((nb, nb))
+    Bk = np.empty((nb, nb))
+    Bs = np.empty((nb, nb))
+    Zr = np.empty((nb, nb))
+    zr = np.empty(nb)
+    Zc = np.empty((nb, nb), dtype=np.complex128)
+    zc = np.empty(nb, dtype=np.complex128)
+    piv_b = np.empty(nb, dtype=np.int64)
+    Xb = np.empty((n2, nc))  # [x_b; ω^k x_b] per column
+    saved = 0
+
+    for s in range(n_steps):
+        newmark_predict(q, v, a, dt, beta, gamma, q_star, v_star)
+
+        # -- local M, G, K and S = M + γΔt G + βΔt² K (into A), shared by all blocks -------
+        _combine_flat(Ml.reshape(nt * nt), quad_coef[s, 0], quad_flat)
+        _combine_flat(Gl.reshape(nt * nt), quad_coef[s, 1], quad_flat)
+        _combine_flat(Kl.reshape(nt * nt), quad_coef[s, 2], quad_flat)
+        for i in range(nt):
+            a_i = A[i, :nt]
+            m_i = Ml[i]
+            g_i = Gl[i]
+            k_i = Kl[i]
+            for j in range(nt):
+                a_i[j] = m_i[j] + gdt * g_i[j] + bdt2 * k_i[j]
+        _combine_flat(Bm.reshape(nb * nb), boom_coef[s, 0], boom_flat)
+        _combine_flat(Bg.reshape(nb * nb), boom_coef[s, 1], boom_flat)
+        _combine_flat(Bk.reshape(nb * nb), boom_coef[s, 2], boom_flat)
+        for i in range(nb):
+            for j in range(nb):
+                Bs[i, j] = Bm[i, j] + gdt * Bg[i, j] + bdt2 * Bk[i, j]
+
+        # -- local vectors of the four real columns [q̂ (membrane), p̂, ω^k p̂] --------------
+        for col in range(nc):
+            x_c = XT[col]
+            v_c = VT[col]
+            for j in range(nm):
+                x_c[j] = qs[nb + j, col]
+                v_c[j] = vs[nb + j, col]
+            for j in range(nb):
+                x_c[o1 + j] = qs[j, col]
+                v_c[o1 + j] = vs[j, col]
+        for j in range(nb):  # ω^0 x = x, ω^2 x = −x, ω^1 (u + iw) = −w + iu
+            XT[0, o2 + j] = qs[j, 0]
+            XT[1, o2 + j] = -qs[j, 1]
+            XT[2, o2 + j] = -qs[j, 3]
+            XT[3, o2 + j] = qs[j, 2]
+            VT[0, o2 + j] = vs[j, 0]
+            VT[1, o2 + j] = -vs[j, 1]
+            VT[2, o2 + j] = -vs[j, 3]
+            VT[3, o2 + j] = vs[j, 2]
+
+        # -- local loads −(K y_q + G y_v) of the four columns ------------------------------
+        for i in range(nt):
+            k_i = Kl[i]
+            g_i = Gl[i]
+            for col in range(nc):
+                x_c = XT[col]
+                v_c = VT[col]
+                acc = 0.0
+                for j in range(nt):
+                    acc += k_i[j] * x_c[j] + g_i[j] * v_c[j]
+                A[i, nt + col] = -acc
+
+        # -- eliminate the (shared) membrane block -----------------------------------------
+        if partial_lu(A, piv, nm) == 0.0:
+            return s, SINGULAR
+
+        # -- boom system of each Fourier block ---------------------------------------------
+        for blk in range(2):  # real blocks: k = 0 (column 0, ω^k = 1), k = 2 (column 1, −1)
+            sg = 1.0 if blk == 0 else -1.0
+            for i in range(nb):
+                acc = A[o1 + i, nt + blk] + sg * A[o2 + i, nt + blk]
+                for j in range(nb):
+                    acc -= Bk[i, j] * qs[j, blk] + Bg[i, j] * vs[j, blk]
+                    Zr[i, j] = (A[o1 + i, o1 + j] + A[o2 + i, o2 + j] + Bs[i, j]
+                                + sg * (A[o1 + i, o2 + j] + A[o2 + i, o1 + j]))  # fmt: skip
+                zr[i] = acc
+            if not _solve_small(Zr, piv_b, zr):
+                return s, SINGULAR
+            for i in range(nb):
+                Xb[i, blk] = zr[i]
+                Xb[nb + i, blk] = sg * zr[i]
+        # complex block k = 1: Z = Z_11 + Z_22 + B_S + i (Z_12 − Z_21), ρ = ρ_1 − i ρ_2
+        for i in range(nb):
+            re = A[o1 + i, nt + 2] + A[o2 + i, nt + 3]
+            im = A[o1 + i, nt + 3] - A[o2 + i, nt + 2]
+            for j in range(nb):
+                re -= Bk[i, j] * qs[j, 2] + Bg[i, j] * vs[j, 2]
+                im -= Bk[i, j] * qs[j, 3] + Bg[i, j] * vs[j, 3]
+                Zc[i, j] = complex(
+                    A[o1 + i, o1 + j] + A[o2 + i, o2 + j] + Bs[i, j],
+                    A[o1 + i, o2 + j] - A[o2 + i, o1 + j],
+                )
+            zc[i] = complex(re, im)
+        if not _solve_small(Zc, piv_b, zc):
+            return s, SINGULAR
+        for i in range(nb):
+            Xb[i, 2] = zc[i].real
+            Xb[i, 3] = zc[i].imag
+            Xb[nb + i, 2] = -zc[i].imag
+            Xb[nb + i, 3] = zc[i].real
+
+        # -- membrane back-substitution U x_m = y − U_12 [x_b; ω^k x_b], four columns ------
+        for i in range(nb):
+            for col in range(nc):
+                an[i, col] = Xb[i, col]
+        for k in range(nm - 1, -1, -1):
+            a_k = A[k]
+            y0 = a_k[nt]
+            y1 = a_k[nt + 1]
+            y2 = a_k[nt + 2]
+            y3 = a_k[nt + 3]
+            for j in range(n2):
+                u = a_k[nm + j]
+                y0 -= u * Xb[j, 0]
+                y1 -= u * Xb[j, 1]
+                y2 -= u * Xb[j, 2]
+                y3 -= u * Xb[j, 3]
+            for j in range(k + 1, nm):
+                u = a_k[j]
+                y0 -= u * an[nb + j, 0]
+                y1 -= u * an[nb + j, 1]
+                y2 -= u * an[nb + j, 2]
+                y3 -= u * an[nb + j, 3]
+            inv = 1.0 / a_k[k]
+            an[nb + k, 0] = y0 * inv
+            an[nb + k, 1] = y1 * inv
+            an[nb + k, 2] = y2 * inv
+            an[nb + k, 3] = y3 * inv
+
+        if not newmark_correct(q_star, v_star, a_new, dt, beta, gamma, q, v, a):
+            return s, NON_FINITE
+        if (s + 1) % out_every == 0 and saved < out_q.shape[0]:
+            out_q[saved] = q
+            out_v[saved] = v
+            saved += 1
+    return n_steps, OK
