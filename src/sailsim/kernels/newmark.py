@@ -13,7 +13,7 @@ parameters β, γ (average acceleration: β = ¼, γ = ½) advances (q, q̇, q̈
     S_{n+1} q̈_{n+1} = f_{n+1} − G_{n+1} q̇* − K_{n+1} q*,   S = M + γΔt G + βΔt² K
     q_{n+1} = q* + βΔt² q̈_{n+1}       q̇_{n+1} = q̇* + γΔt q̈_{n+1}
 
-Two kernels share the predictor/corrector:
+Three kernels share the predictor/corrector:
 
 * :func:`newmark_dense` assembles the dense matrices each step and calls LAPACK's direct
   solver. It is the reference (and the general M, C, K path used for textbook checks).
@@ -26,8 +26,12 @@ Two kernels share the predictor/corrector:
   solves for the coupling, and one LU of the (n_booms·n_B)² boom Schur complement — instead of
   an LU of the full n̄ × n̄ matrix. The local matrices are assembled once per step, not once per
   quadrant.
+* :func:`newmark_sail_c4` — the same elimination for the 4-fold rotationally symmetric sail in
+  block-Fourier coordinates (see its docstring and :mod:`sailsim.symmetry`): the four Fourier
+  blocks decouple exactly and share the local quadrant matrix, so the 16 × 16 boom Schur
+  system becomes three n_B × n_B ones (two real, one complex).
 
-Both kernels run a chunk of steps, update (q, q̇, q̈) in place, write every ``out_every``-th
+All kernels run a chunk of steps, update (q, q̇, q̈) in place, write every ``out_every``-th
 state to the output arrays, and return ``(steps_done, status)``: status 0 = all steps done,
 1 = the next state would be non-finite, 2 = the effective matrix is singular. On a non-zero
 status the state arrays hold the last good state (after ``steps_done`` steps).
@@ -251,11 +255,24 @@ def partial_lu(A, piv, m):
                 A[p, j] = t
         inv = 1.0 / A[k, k]
         row_k = A[k, k + 1 :]
-        for i in range(k + 1, n):
+        i = k + 1
+        while i + 1 < n:  # two rows per pass over the pivot row (same arithmetic)
+            f = A[i, k] * inv
+            g = A[i + 1, k] * inv
+            A[i, k] = f
+            A[i + 1, k] = g
+            row_i = A[i, k + 1 :]
+            row_n = A[i + 1, k + 1 :]
+            for j in range(row_k.shape[0]):
+                r = row_k[j]
+                row_i[j] -= f * r
+                row_n[j] -= g * r
+            i += 2
+        if i < n:
             f = A[i, k] * inv
             A[i, k] = f
             row_i = A[i, k + 1 :]
-            for j in range(row_i.shape[0]):
+            for j in range(row_k.shape[0]):
                 row_i[j] -= f * row_k[j]
     return smallest
 
@@ -488,7 +505,6 @@ def newmark_sail_c4(
     o2 = nm + nb
     bdt2 = beta * dt * dt
     gdt = gamma * dt
-    quad_flat = quad_const.reshape((n_d, nt * nt))
     boom_flat = boom_const.reshape((n_e, nb * nb))
 
     q_star = np.empty(nc * ms)
@@ -497,9 +513,9 @@ def newmark_sail_c4(
     qs = q_star.reshape((ms, nc))
     vs = v_star.reshape((ms, nc))
     an = a_new.reshape((ms, nc))
-    Ml = np.empty((nt, nt))
-    Gl = np.empty((nt, nt))
-    Kl = np.empty((nt, nt))
+    m_row = np.empty(nt)
+    g_row = np.empty(nt)
+    k_row = np.empty(nt)
     A = np.empty((nt, nt + nc))  # [S_local | four real load columns]
     piv = np.empty(nm, dtype=np.int64)
     XT = np.empty((nc, nt))  # local q* of the four columns, one row each
@@ -519,17 +535,7 @@ def newmark_sail_c4(
     for s in range(n_steps):
         newmark_predict(q, v, a, dt, beta, gamma, q_star, v_star)
 
-        # -- local M, G, K and S = M + γΔt G + βΔt² K (into A), shared by all blocks -------
-        _combine_flat(Ml.reshape(nt * nt), quad_coef[s, 0], quad_flat)
-        _combine_flat(Gl.reshape(nt * nt), quad_coef[s, 1], quad_flat)
-        _combine_flat(Kl.reshape(nt * nt), quad_coef[s, 2], quad_flat)
-        for i in range(nt):
-            a_i = A[i, :nt]
-            m_i = Ml[i]
-            g_i = Gl[i]
-            k_i = Kl[i]
-            for j in range(nt):
-                a_i[j] = m_i[j] + gdt * g_i[j] + bdt2 * k_i[j]
+        # -- boom-only constants B_M, B_G, B_K and B_S = B_M + γΔt B_G + βΔt² B_K --------
         _combine_flat(Bm.reshape(nb * nb), boom_coef[s, 0], boom_flat)
         _combine_flat(Bg.reshape(nb * nb), boom_coef[s, 1], boom_flat)
         _combine_flat(Bk.reshape(nb * nb), boom_coef[s, 2], boom_flat)
@@ -557,17 +563,41 @@ def newmark_sail_c4(
             VT[2, o2 + j] = -vs[j, 3]
             VT[3, o2 + j] = vs[j, 2]
 
-        # -- local loads −(K y_q + G y_v) of the four columns ------------------------------
+        # -- local S = M + γΔt G + βΔt² K (into A) and loads −(K y_q + G y_v), row by row:
+        #    the rows of G and K never leave L1, and the local matrices are shared by all
+        #    Fourier blocks
+        cm = quad_coef[s, 0]
+        cg = quad_coef[s, 1]
+        ck = quad_coef[s, 2]
         for i in range(nt):
-            k_i = Kl[i]
-            g_i = Gl[i]
+            for j in range(nt):
+                m_row[j] = 0.0
+                g_row[j] = 0.0
+                k_row[j] = 0.0
+            for d in range(n_d):
+                q_d = quad_const[d, i]
+                w = cm[d]
+                if w != 0.0:
+                    for j in range(nt):
+                        m_row[j] += w * q_d[j]
+                w = cg[d]
+                if w != 0.0:
+                    for j in range(nt):
+                        g_row[j] += w * q_d[j]
+                w = ck[d]
+                if w != 0.0:
+                    for j in range(nt):
+                        k_row[j] += w * q_d[j]
+            a_i = A[i]
+            for j in range(nt):
+                a_i[j] = m_row[j] + gdt * g_row[j] + bdt2 * k_row[j]
             for col in range(nc):
                 x_c = XT[col]
                 v_c = VT[col]
                 acc = 0.0
                 for j in range(nt):
-                    acc += k_i[j] * x_c[j] + g_i[j] * v_c[j]
-                A[i, nt + col] = -acc
+                    acc += k_row[j] * x_c[j] + g_row[j] * v_c[j]
+                a_i[nt + col] = -acc
 
         # -- eliminate the (shared) membrane block -----------------------------------------
         if partial_lu(A, piv, nm) == 0.0:
