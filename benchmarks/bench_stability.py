@@ -9,6 +9,10 @@
    branch tracking included) on a local process pool using every core against one worker.
    Targets: ≤ 8 s on this machine's two cores and ≥ 1.7× faster than one core. Each run's
    time is printed (min and spread reported): the machine is shared.
+3. A control for [2]: the machine's own two-process scaling, the same fixed CPU-bound loop
+   (40 × 40 complex eigenproblems, the sweep's largest piece of work) in one process alone
+   and in two processes at once; "scaling" = 2 · t_alone / t_together (2.0: two free
+   cores). On a shared host it can drop well below 2, and the sweep's speed-up with it.
 
 Run:  .venv/bin/python benchmarks/bench_stability.py [--repeat 3]
 
@@ -32,6 +36,28 @@ import scipy.linalg  # noqa: E402
 from sailsim import load_preset  # noqa: E402
 from sailsim.stability import frozen_eigenvalues, frozen_model  # noqa: E402
 from sailsim.sweep import sweep  # noqa: E402
+
+
+def _spin(count: int) -> float:
+    """Seconds for ``count`` 40 × 40 complex eigen-solves with vectors (the control)."""
+    a = np.random.default_rng(1).standard_normal((40, 40, 2)) @ np.array([1.0, 1.0j])
+    t = time.perf_counter()
+    for _ in range(count):
+        np.linalg.eig(a)
+    return time.perf_counter() - t
+
+
+def machine_scaling(count: int = 800) -> tuple[float, float]:
+    """(t_alone, t_together) of :func:`_spin` in spawned, BLAS-pinned worker processes."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(2, mp_context=ctx) as pool:
+        list(pool.map(_spin, [1, 1]))  # start both workers
+        alone = pool.submit(_spin, count).result()
+        together = max(pool.map(_spin, [count, count]))
+    return alone, together
 
 
 def best_of(fn, repeat: int, number: int = 1) -> float:
@@ -102,6 +128,10 @@ def main() -> None:
           f"{', '.join(f'{x:.2f}' for x in t_many)} s vs "
           f"{', '.join(f'{x:.2f}' for x in t_one)} s; spread (max - min) "
           f"{max(t_many) - tm:.2f} s / {max(t_one) - to:.2f} s")  # fmt: skip
+    alone, together = machine_scaling()
+    print(f"[3] control, the machine's two-process scaling now: one process {alone:.2f} s, "
+          f"two at once {together:.2f} s each, scaling {2 * alone / together:.2f} "
+          "(2.00 = two free cores)")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -71,6 +71,7 @@ LONG_NAMES = {
     "rate": "deployment rate L̇",
     "prestress": "tip prestress σ̄",
 }
+_OWN_POOL = "_sailsim_own_pool"  # marks the pools open_runner makes (see _main_module_hidden)
 _BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
@@ -171,7 +172,8 @@ def open_runner(executor: Any = "local", workers: int | None = None) -> Iterator
     if executor is None:
         executor = "local"
     if isinstance(executor, Executor):
-        yield Runner(executor, "futures")
+        # a pool we made earlier (e.g. the report's, reused across sweeps) keeps its mark
+        yield Runner(executor, "futures", own_pool=getattr(executor, _OWN_POOL, False))
         return
     if isinstance(executor, str) and executor == "serial":
         yield Runner()
@@ -186,6 +188,7 @@ def open_runner(executor: Any = "local", workers: int | None = None) -> Iterator
             pool = ProcessPoolExecutor(
                 max_workers=n, mp_context=multiprocessing.get_context("spawn")
             )
+            setattr(pool, _OWN_POOL, True)
             try:
                 yield Runner(pool, "futures", own_pool=True)
             finally:
