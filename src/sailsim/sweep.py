@@ -4,7 +4,9 @@ on an executor, with tracked branches and a resumable sidecar store (MODEL.md §
 Work units. The grid is cut into *lines* along the tracked dimension (one line per
 combination of the other swept values) and each line into *chunks* of at most
 ``chunk_size`` points. A task solves one chunk and tracks its branches
-(:func:`sailsim.stability.track_line`); chunks of a line are joined by the same
+(:func:`sailsim.stability.track_blocks`, on plain arrays: the symmetry-reduced or dense
+block constants and each point's coefficients, so a worker never imports the model,
+the configuration or xarray); chunks of a line are joined by the same
 eigenvector-continuity step (:func:`sailsim.stability.stitch_lines`), so the result does not
 depend on the chunking, the executor or the number of workers. The chunking depends only on
 the grid, so every executor runs exactly the same tasks.
@@ -16,6 +18,8 @@ Executors:
   set in the environment the workers are spawned with, which a worker reads before it ever
   imports numpy (an initializer would run too late: unpickling it already imports sailsim
   and with it numpy). The parent's own BLAS is unaffected and its environment restored.
+  Workers are spawned without re-importing the parent's main script (see
+  ``_main_module_hidden``): a worker is ready in ~0.2 s instead of ~1 s.
 - ``"serial"``: in this process (BLAS threads as this process has them).
 - a Dask scheduler address ``tcp://HOST:PORT`` or a ``distributed.Client``; Dask workers
   started by a nanny pin BLAS the same way (``distributed.nanny.pre-spawn-environ``).
@@ -37,7 +41,7 @@ import shutil
 import sys
 import tempfile
 import types
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from concurrent.futures import as_completed as futures_as_completed
 from contextlib import contextmanager
@@ -130,8 +134,9 @@ class Runner:
             return getattr(self.backend, "_max_workers", 1)
         return 1
 
-    def unordered(self, fn: Callable, tasks: Sequence[tuple]) -> Iterator[tuple[int, Any]]:
-        """Yield (index, fn(*tasks[index])) as results arrive."""
+    def unordered(self, fn: Callable, tasks: Iterable[tuple]) -> Iterator[tuple[int, Any]]:
+        """Yield (index, fn(*tasks[index])) as results arrive (``tasks`` may be a generator,
+        consumed while submitting)."""
         if self.kind == "serial":
             for i, args in enumerate(tasks):
                 yield i, fn(*args)
@@ -372,7 +377,9 @@ def sweep(
     try:
         if missing:
             with open_runner(executor, workers) as runner:
-                tasks = [(problem, point_coefficients(fm, c.points)) for c, _ in missing]
+                # a generator: the first submit starts the workers, which boot while the
+                # remaining tasks' coefficients are computed
+                tasks = ((problem, point_coefficients(fm, c.points)) for c, _ in missing)
                 for i, part in runner.unordered(track_blocks, tasks):
                     chunk, key = missing[i]
                     parts[chunk.line, chunk.start] = part
