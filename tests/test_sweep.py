@@ -5,6 +5,7 @@ file round trips, CLI behaviour — do not depend on the grid size."""
 from __future__ import annotations
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -96,6 +97,14 @@ def test_netcdf_round_trip_and_distinct_branches(serial, tmp_path):
     # at the first prestress each pick is an upper-half-plane (or real) representative
     assert np.all(picks["distinct_imag"].isel(prestress=0).values >= 0)
     assert store_path_for(path).name == "sweep.nc.parts"
+
+
+def test_write_netcdf_without_h5py_says_what_is_missing(serial, tmp_path, monkeypatch):
+    """h5netcdf is the only engine (no NetCDF3 fallback): a missing h5py is named."""
+    monkeypatch.setitem(sys.modules, "h5py", None)  # import h5py -> ImportError
+    with pytest.raises(ImportError, match="h5py"):
+        write_netcdf(serial, tmp_path / "x.nc")
+    assert not (tmp_path / "x.nc").exists()
 
 
 def test_invalid_sweep_arguments_are_rejected(model):
