@@ -22,6 +22,7 @@ from sailsim.stability import (
     track_line,
 )
 from sailsim.sweep import sweep
+from sailsim.symmetry import is_block_circulant
 
 LIGHT, HEAVY = 1.39e-2, 1.39e-1
 EPS = np.finfo(float).eps
@@ -46,7 +47,8 @@ def test_full_sail_is_block_circulant(model):
     constants are equal bit for bit; the verification accepts 1e-12 relative."""
     red = cyclic_reduction(model)
     assert red is not None and red.order == 4 and red.sector_size == 20
-    assert red.deviation == 0.0
+    sectors = red.symmetry.matrix_to_sectors(np.asarray(model.constants.stack))
+    assert is_block_circulant(sectors, 4, rtol=0.0)  # bit for bit
     assert cyclic_reduction(model) is red  # verified once per set of constants
 
 

@@ -79,6 +79,8 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from .symmetry import CyclicSymmetry, block_dft, is_block_circulant, sail_cyclic_symmetry
+
 # SciPy is imported where it is needed (pencil, left eigenvectors, assignment, brentq): the
 # tracking a pool worker runs needs NumPy's LAPACK only, and the worker starts 0.2 s faster.
 if TYPE_CHECKING:  # not imported at run time: pool workers get plain arrays (BlockProblem)
@@ -93,7 +95,8 @@ Method = Literal["auto", "dense", "symmetric"]
 GROWTH_RTOL = 1e-9
 #: An eigenvalue counts as real (a divergence) when |Im λ| ≤ REAL_RTOL · max|λ|.
 REAL_RTOL = 1e-9
-#: Largest relative deviation from block-circulant structure accepted for the symmetric path.
+#: Largest relative deviation from block-circulant structure accepted for the symmetric path
+#: (the constants of the full sail are block circulant bit for bit).
 CIRCULANT_RTOL = 1e-12
 #: ``symmetry_class`` of a branch solved without the symmetry reduction.
 NO_CLASS = -1
@@ -143,23 +146,30 @@ def first_order_pencil(mass: np.ndarray, gyroscopic: np.ndarray, stiffness: np.n
 
 @dataclass(frozen=True)
 class CyclicReduction:
-    """The block DFT of a cyclically symmetric layout (module docstring, "Cyclic symmetry").
+    """The block DFT of the frozen problem of a cyclically symmetric layout (module
+    docstring, "Cyclic symmetry"; sector ordering and transforms from :mod:`sailsim.symmetry`).
 
-    ``sectors[s]`` are the system indices of sector s (boom s, then the quadrant starting at
-    it); ``stack[k]`` and ``gyro_stack[k]`` (k = 0, 1, 2) the Fourier blocks Σ_d ω^{kd} C_d
+    ``stack[k]`` and ``gyro_stack[k]`` (k = 0 … order/2) are the Fourier blocks Σ_d ω^{kd} C_d
     of the nine constants of :attr:`SailModel.constants` and of
-    :meth:`SailModel.gyroscopic_constants` (real arrays for k = 0 and 2), so that
+    :meth:`SailModel.gyroscopic_constants` (real arrays where ω^{kd} = ±1: k = 0 and 2), so that
     M_k = Σ c_M[i] stack[k][i] with :meth:`SailModel.coefficients`' weights."""
 
-    order: int
-    sectors: np.ndarray  # (order, n_s) int
-    stack: tuple[np.ndarray, ...]  # per k: (9, n_s, n_s)
+    symmetry: CyclicSymmetry
+    stack: tuple[np.ndarray, ...]  # per solved k: (9, n_s, n_s)
     gyro_stack: tuple[np.ndarray, ...]
-    deviation: float  # largest relative deviation from block-circulant structure found
+
+    @property
+    def order(self) -> int:
+        return self.symmetry.sectors
 
     @property
     def sector_size(self) -> int:
-        return self.sectors.shape[1]
+        return self.symmetry.sector_size
+
+    @property
+    def sectors(self) -> np.ndarray:
+        """(order, n_s): the system indices of sector s (boom s, then quadrant s)."""
+        return self.symmetry.permutation.reshape(self.order, self.sector_size)
 
     @property
     def solved_classes(self) -> tuple[int, ...]:
@@ -169,69 +179,29 @@ class CyclicReduction:
     def expand(self, k: int, vectors: np.ndarray) -> np.ndarray:
         """Inverse DFT of class-k block vectors on [u̇; u] (2n_s, m) to system vectors on
         [q̇; q] (2n̄, m): q_s = ω^{ks} u / √order (unitary: norms are kept)."""
-        n_s, order = self.sector_size, self.order
-        n = order * n_s
-        phase = _roots(order, k) / np.sqrt(order)
-        out = np.zeros((2 * n, vectors.shape[1]), dtype=complex)
+        n_s = self.sector_size
+        halves = []
         for half in (0, 1):
-            u = vectors[half * n_s : (half + 1) * n_s]
-            rows = self.sectors + half * n
-            out[rows.ravel()] = (phase[:, None, None] * u[None, :, :]).reshape(n, -1)
-        return out
+            xh = np.zeros((vectors.shape[1], self.order, n_s), dtype=complex)
+            xh[:, k, :] = vectors[half * n_s : (half + 1) * n_s].T
+            halves.append(self.symmetry.inverse_fourier(xh, real=False).T)
+        return np.vstack(halves)
 
 
-def cyclic_layout_sectors(model: SailModel) -> np.ndarray | None:
-    """Sector index sets if the layout has the full sail's 4-fold rotational symmetry: four
-    booms at 90° steps and quadrant s spanning booms s and s + 1 (in that order); else None."""
-    layout = model.layout
-    nb = len(layout.booms)
-    if nb != 4 or len(layout.quadrants) != nb:
+def _fourier_blocks(symmetry: CyclicSymmetry, matrices: np.ndarray) -> list[np.ndarray] | None:
+    """The solved Fourier blocks of a (9, n̄, n̄) stack, or None unless every matrix is block
+    circulant to CIRCULANT_RTOL (:func:`sailsim.symmetry.is_block_circulant`)."""
+    in_sectors = symmetry.matrix_to_sectors(matrices)
+    if not is_block_circulant(in_sectors, symmetry.sectors, CIRCULANT_RTOL):
         return None
-    angles = np.asarray(layout.boom_angles_deg, dtype=float)
-    steps = np.mod(np.diff(np.r_[angles, angles[0] + 360.0]), 360.0)
-    if not np.allclose(steps, 360.0 / nb, rtol=0, atol=1e-9):
-        return None
-    for s, quad in enumerate(layout.quadrants):
-        if (quad.first_boom, quad.second_boom) != (layout.booms[s], layout.booms[(s + 1) % nb]):
-            return None
-    dofs = model.dofs
-    return np.array([
-        np.r_[np.arange(dofs.boom_slice(b).start, dofs.boom_slice(b).stop),
-              np.arange(dofs.quadrant_slice(s).start, dofs.quadrant_slice(s).stop)]
-        for s, b in enumerate(layout.booms)
-    ])  # fmt: skip
-
-
-def _roots(order: int, k: int) -> np.ndarray:
-    """ω^{ks} for s = 0 … order − 1, ω = e^{2πi/order}, with exact 0 and ±1 parts."""
-    w = np.exp(2j * np.pi * k * np.arange(order) / order)
-    re, im = w.real.round(15), w.imag.round(15)
-    return re + 1j * im
-
-
-def _fourier_blocks(matrices: np.ndarray, sectors: np.ndarray) -> tuple[list, float]:
-    """Fourier blocks of a stack of (…, n̄, n̄) matrices and their relative deviation from
-    block-circulant structure (max over the stack of max|A_st − C_(t−s)| / max|A|)."""
-    order = sectors.shape[0]
-    blocks = np.stack([
-        np.stack([matrices[:, sectors[s][:, None], sectors[t][None, :]] for t in range(order)])
-        for s in range(order)
-    ])  # (s, t, 9, n_s, n_s)  # fmt: skip
-    first_row = blocks[0]
-    deviation = 0.0
-    scale = np.abs(matrices).max(axis=(1, 2))
-    scale = np.where(scale > 0, scale, 1.0)
-    for s in range(order):
-        for t in range(order):
-            diff = np.abs(blocks[s, t] - first_row[(t - s) % order]).max(axis=(1, 2)) / scale
-            deviation = max(deviation, float(diff.max()))
+    blocks = block_dft(in_sectors, symmetry.sectors)  # (9, order, n_s, n_s)
     out = []
-    for k in range(order // 2 + 1):
-        f = np.tensordot(_roots(order, k), first_row, axes=1)
-        if 2 * k % order == 0:  # ω^{kd} = ±1: a real block
-            f = np.ascontiguousarray(f.real)
-        out.append(f)
-    return out, deviation
+    for k in range(symmetry.sectors // 2 + 1):
+        f = blocks[:, k]
+        if 2 * k % symmetry.sectors == 0:  # ω^{kd} = ±1: a real block
+            f = f.real
+        out.append(np.ascontiguousarray(f))
+    return out
 
 
 _REDUCTIONS: dict[int, tuple[object, CyclicReduction | None]] = {}
@@ -239,22 +209,21 @@ _REDUCTIONS: dict[int, tuple[object, CyclicReduction | None]] = {}
 
 def cyclic_reduction(model: SailModel) -> CyclicReduction | None:
     """The model's :class:`CyclicReduction`, or None where the layout is not cyclically
-    symmetric or the constants are not block circulant to CIRCULANT_RTOL. Computed (and
-    verified) once per set of constants; M, G and K are combinations of the constants, so
-    verifying the nine constants and their skew parts verifies every (L, L̇, σ̄, μ)."""
+    symmetric (:func:`sailsim.symmetry.sail_cyclic_symmetry`) or the constants are not block
+    circulant to CIRCULANT_RTOL. Computed (and verified) once per set of constants; M, G and K
+    are combinations of the constants, so verifying the nine constants and their skew parts
+    verifies every (L, L̇, σ̄, μ)."""
     constants = model.constants
     hit = _REDUCTIONS.get(id(constants))
     if hit is not None and hit[0] is constants:
         return hit[1]
     reduction = None
-    sectors = cyclic_layout_sectors(model)
-    if sectors is not None:
-        stack, dev_u = _fourier_blocks(np.asarray(constants.stack), sectors)
-        gyro, dev_g = _fourier_blocks(model.gyroscopic_constants(), sectors)
-        deviation = max(dev_u, dev_g)
-        if deviation <= CIRCULANT_RTOL:
-            reduction = CyclicReduction(sectors.shape[0], sectors, tuple(stack), tuple(gyro),
-                                        deviation)  # fmt: skip
+    symmetry = sail_cyclic_symmetry(model.layout, model.boom_modes, model.membrane_modes)
+    if symmetry is not None:
+        stack = _fourier_blocks(symmetry, np.asarray(constants.stack))
+        gyro = _fourier_blocks(symmetry, model.gyroscopic_constants())
+        if stack is not None and gyro is not None:
+            reduction = CyclicReduction(symmetry, tuple(stack), tuple(gyro))
     if len(_REDUCTIONS) >= 16:
         _REDUCTIONS.clear()
     _REDUCTIONS[id(constants)] = (constants, reduction)
