@@ -105,10 +105,12 @@ def _main_module_hidden() -> Iterator[None]:
     anything, so that functions defined there can be unpickled. Our tasks are sailsim
     functions, never the script's; but the script — the ``sailsim`` CLI entry point, a
     benchmark, the report generator — typically imports typer, pydantic, xarray and the
-    like, about 1 s of a worker's start against 0.4 s for what a frozen solve needs (NumPy,
-    SciPy's linalg, sailsim.stability). With a stand-in ``__main__`` that has no file, the
-    spawn preparation data names no main module and the worker skips that import. Used only
-    for our own local pool, and only around the ``submit`` calls that spawn workers."""
+    like, about 1 s of a worker's start against 0.2 s for what a frozen solve needs (NumPy
+    and sailsim.stability). With a stand-in ``__main__`` that has no file, the spawn
+    preparation data names no main module and the worker skips that import. Used only for
+    our own local pool, only when the task function is sailsim's, and only around the
+    ``submit`` calls that spawn workers. (A pool whose workers were spawned this way cannot
+    run functions defined in the main script.)"""
     main = sys.modules.get("__main__")
     sys.modules["__main__"] = types.ModuleType("__main__")
     try:
@@ -149,7 +151,9 @@ class Runner:
             for f in as_completed(futures):
                 yield index[f.key], f.result()
             return
-        with _main_module_hidden() if self.own_pool else _nothing():
+        # workers spawned here skip the main script only for sailsim's own task functions
+        ours = self.own_pool and getattr(fn, "__module__", "").startswith("sailsim.")
+        with _main_module_hidden() if ours else _nothing():
             futures = {self.backend.submit(fn, *args): i for i, args in enumerate(tasks)}
         for f in futures_as_completed(futures):
             yield futures[f], f.result()
