@@ -49,8 +49,10 @@ def main() -> None:
         t_loop, aa = best_of(lambda m=model: loop_baseline_aa(m), 1)
         diff = np.abs(aa - model.constants.integrals.membrane.aa).max()
         q = model.constants.integrals
-        print(f"{nb:>4} {nm:>4} {q.quadrature_order:>6} {q.quadrature_points:>7} "
-              f"{t_build:>10.4f} {t_loop:>14.3f} {t_loop / t_build:>7.1f} {diff:>9.1e}")  # fmt: skip
+        print(
+            f"{nb:>4} {nm:>4} {q.quadrature_order:>6} {q.quadrature_points:>7} "
+            f"{t_build:>10.4f} {t_loop:>14.3f} {t_loop / t_build:>7.1f} {diff:>9.1e}"
+        )
 
 
 if __name__ == "__main__":

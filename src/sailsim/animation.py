@@ -33,7 +33,7 @@ def animate(
     from matplotlib import animation as mpl_animation
     from matplotlib import cm as mpl_cm
 
-    from .cli.app import atomic_path
+    from .io import atomic_path
     from .plotting.common import style
     from .plotting.simulation import CMAP, draw_sail_3d, sail_mesh, sail_surface
 

@@ -207,8 +207,7 @@ class BoundaryRatesConfig(_Section):
     def _ordered(self) -> BoundaryRatesConfig:
         if self.to_m_s <= self.from_m_s:
             raise ValueError(
-                f"stability.boundary.to_m_s = {self.to_m_s} must exceed from_m_s = "
-                f"{self.from_m_s}"
+                f"stability.boundary.to_m_s = {self.to_m_s} must exceed from_m_s = {self.from_m_s}"
             )
         return self
 

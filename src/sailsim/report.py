@@ -26,6 +26,7 @@ import numpy as np
 
 from . import __version__
 from .config import SailConfig, load_preset, set_path, validate
+from .io import default_mode
 
 
 @dataclass
@@ -472,7 +473,8 @@ def stage_stability(rb: ReportBuilder, context: dict) -> None:
     rb.text(
         sec,
         "Frozen analysis (model specification §8.3): L fixed, constant rate L̇ (L̈ = 0), "
-        "L0 = L, eigenvalues of the 160 × 160 first-order matrix, branches tracked across "
+        "L0 = L, eigenvalues of the 160 × 160 first-order matrix (solved exactly as four 40 × 40 "
+        "problems of the sail’s 90° rotational symmetry classes), branches tracked across "
         "prestress by eigenvector continuity (the paper used eigenshuffle). "
         f"Prestress grid: {num} points from {st.prestress.from_pa:g} to {st.prestress.to_pa:g} "
         f"Pa; lengths {', '.join(f'{v:g}' for v in lengths)} m.",
@@ -593,6 +595,7 @@ def build(out_dir: str | Path, quick: bool = False, scheduler: str | None = None
             if progress:
                 print(f"[reproduce] {name}: {dt:.1f} s", flush=True)
         rb.write_page(time.perf_counter() - t_start)
+        os.chmod(tmp, default_mode(directory=True))  # mkdtemp made it private (0700)
         _swap_into_place(tmp, out_dir)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -529,14 +529,9 @@ def distinct_branches(ds: xr.Dataset, count: int = 3, rtol: float = 1e-7) -> xr.
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> str:
     """Write ``ds`` (complex values already split into real/imag variables) as NetCDF4 with
-    the h5netcdf engine. Returns the engine used ("h5netcdf")."""
-    try:
-        import h5netcdf  # noqa: F401
-        import h5py  # noqa: F401
-    except ImportError as exc:
-        raise ImportError(
-            f"writing {str(path)!r} needs h5netcdf and h5py ({exc.name} is missing): "
-            "pip install h5netcdf h5py (both are sailsim dependencies)"
-        ) from None
-    ds.to_netcdf(path, engine="h5netcdf", invalid_netcdf=False)
-    return "h5netcdf"
+    the h5netcdf engine, atomically (:func:`sailsim.io.write_netcdf`). Returns the engine."""
+    from .io import NETCDF_ENGINE
+    from .io import write_netcdf as write_atomic
+
+    write_atomic(ds, path)
+    return NETCDF_ENGINE

@@ -4,15 +4,14 @@ atomic output files. Commands live in sibling modules and register themselves on
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import typer
+
+from ..io import atomic_path  # noqa: F401  (re-exported for the commands)
 
 app = typer.Typer(
     name="sailsim",
@@ -28,27 +27,6 @@ app.add_typer(config_app, name="config")
 
 def echo_json(obj: Any) -> None:
     typer.echo(json.dumps(obj, indent=2, allow_nan=False))
-
-
-@contextmanager
-def atomic_path(target: str | Path) -> Iterator[Path]:
-    """Yield a temporary path next to ``target``; rename it onto ``target`` on success, delete
-    it on failure, so that ``target`` is never left half-written."""
-    target = Path(target)
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        from ..errors import SailsimError
-
-        raise SailsimError(f"output directory {str(parent)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
-    os.close(fd)
-    tmp_path = Path(tmp)
-    try:
-        yield tmp_path
-        os.replace(tmp_path, target)
-    finally:
-        if tmp_path.exists():
-            tmp_path.unlink()
 
 
 def save_figure(fig, path: str | Path, **kwargs) -> None:

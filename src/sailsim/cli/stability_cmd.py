@@ -11,7 +11,7 @@ import typer
 
 from .. import config as cfg
 from ..errors import ConfigError, SailsimError
-from .app import app, atomic_path, echo_json, save_figure
+from .app import app, echo_json, save_figure
 
 stability_app = typer.Typer(
     help="Frozen-eigenvalue stability: eigenvalues, sweeps, critical prestress, boundary.",
@@ -268,8 +268,7 @@ def sweep_command(
         raise SailsimError(str(exc)) from None
     ds.attrs["config"] = conf.to_toml()
     if out is not None:
-        with atomic_path(out) as tmp:
-            write_netcdf(ds, tmp)
+        write_netcdf(ds, out)
         from ..sweep import SweepStore
 
         SweepStore(store).remove()
@@ -405,8 +404,7 @@ def boundary_command(
         )  # fmt: skip
     ds.attrs["config"] = conf.to_toml()
     if out is not None:
-        with atomic_path(out) as tmp:
-            write_netcdf(ds, tmp)
+        write_netcdf(ds, out)
         typer.echo(f"boundary written to {out}")
     if plot is not None:
         from ..plotting.stability import plot_boundary
