@@ -59,8 +59,8 @@ def animate(
     extent = 1.08 * float(L.max())
     with style():
         fig = plt.figure(figsize=(5.0, 4.4))
-        ax = fig.add_axes([0.0, 0.03, 0.86, 0.86], projection="3d")
-        cax = fig.add_axes([0.87, 0.22, 0.025, 0.5])
+        ax = fig.add_axes([0.0, 0.03, 0.80, 0.86], projection="3d")
+        cax = fig.add_axes([0.80, 0.22, 0.025, 0.5])
         title = fig.suptitle("", fontsize=9)
 
         def draw(k):
