@@ -76,35 +76,8 @@ def newmark_correct(q_star, v_star, a_new, dt, beta, gamma, q, v, a):
 @jit
 def lu_factor(A, piv):
     """In-place LU with partial pivoting of the square matrix ``A`` (row-major, PA = LU).
-    Returns the smallest |pivot| (0.0 means singular)."""
-    n = A.shape[0]
-    smallest = np.inf
-    for k in range(n):
-        p = k
-        big = abs(A[k, k])
-        for i in range(k + 1, n):
-            if abs(A[i, k]) > big:
-                big = abs(A[i, k])
-                p = i
-        piv[k] = p
-        if big < smallest:
-            smallest = big
-        if big == 0.0:
-            return 0.0
-        if p != k:
-            for j in range(n):
-                t = A[k, j]
-                A[k, j] = A[p, j]
-                A[p, j] = t
-        inv = 1.0 / A[k, k]
-        row_k = A[k, k + 1 :]  # 1-D views from index 0 let LLVM vectorise the update
-        for i in range(k + 1, n):
-            f = A[i, k] * inv
-            A[i, k] = f
-            row_i = A[i, k + 1 :]
-            for j in range(row_i.shape[0]):
-                row_i[j] -= f * row_k[j]
-    return smallest
+    Returns the smallest |pivot| (0.0 means singular). :func:`partial_lu` with every pivot."""
+    return partial_lu(A, piv, A.shape[0])
 
 
 @jit
