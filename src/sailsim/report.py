@@ -589,9 +589,10 @@ def build(out_dir: str | Path, quick: bool = False, scheduler: str | None = None
             if progress:
                 print(f"[reproduce] {name} …", flush=True)
             t0 = time.perf_counter()
+            slot = len(rb.timings)  # the stage's line goes above the parts it times itself
             stage(rb, context) if _takes_context(stage) else stage(rb)
             dt = time.perf_counter() - t0
-            rb.timings.append((name, dt))
+            rb.timings.insert(slot, (name, dt))
             if progress:
                 print(f"[reproduce] {name}: {dt:.1f} s", flush=True)
         rb.write_page(time.perf_counter() - t_start)
