@@ -107,3 +107,75 @@ def test_real_process_exit_status():
                           capture_output=True, text=True, timeout=120)  # fmt: skip
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "modes.length_m" in proc.stderr
+
+
+@pytest.mark.parametrize(
+    "args,needles",
+    [
+        (["modes", "--plot", "x.unknownext"], ["--plot", "x.unknownext"]),
+        (["simulate", "--out", "{tmp}/a.nc", "--plot", "/nonexistent/t.png"], ["--plot"]),
+        (["simulate", "--out", "{tmp}/a.nc", "--animate", "{tmp}/r.xyz"], ["--animate", ".gif"]),
+        (["simulate", "--out", "{tmp}"], ["--out", "is a directory"]),
+        (["stability", "boundary", "--out", "/nonexistent/b.nc"], ["--out", "/nonexistent"]),
+        (["stability", "sweep", "--param", "rate", "--from", "0.1", "--to", "0.2", "--num", "2",
+          "--out", "{tmp}/s.nc", "--plot", "{tmp}/f.png"], ["--plot", "--param"]),
+        (["reproduce", "--out", "{tmp}/afile/sub"], ["--out", "does not exist"]),
+        (["modes", "--length", "1e-300"], ["modes.length_m", "1e-300"]),
+        (["stability", "eigs", "--length", "1e300"], ["--length", "1e+300"]),
+        (["modes", "--count", "1000"], ["modes.count", "1000"]),
+    ],
+)  # fmt: skip
+def test_outputs_checked_before_any_work(cli, tmp_path, args, needles):
+    """Output problems and out-of-range inputs are refused up front: one line, exit 2, and
+    nothing written into the output directory."""
+    (tmp_path / "afile").write_text("")
+    res = cli(*[a.replace("{tmp}", str(tmp_path)) for a in args])
+    assert res.exit_code == 2, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
+    for needle in needles:
+        assert needle in lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+@pytest.mark.parametrize(
+    "text,needles",
+    [
+        ("[boom]\nlinear_density_kg_m = '0.0232'\n", ["boom.linear_density_kg_m", "'0.0232'"]),
+        ("[membrane]\ntip_prestress_pa = true\n", ["membrane.tip_prestress_pa", "True"]),
+    ],
+)
+def test_strings_and_booleans_are_not_numbers(cli, tmp_path, text, needles):
+    res = cli("modes", _bad_config(tmp_path, text))
+    assert res.exit_code == 2
+    for needle in needles:
+        assert needle in res.stderr
+
+
+def test_non_utf8_config(cli, tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(b"\xff\xfe[boom]\n")
+    res = cli("modes", path)
+    assert res.exit_code == 2 and "not UTF-8" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_resolved_config_round_trips_multiline_text(cli, tmp_path):
+    """`config check` output (also stored in every result file) must be valid TOML again."""
+    path = tmp_path / "c.toml"
+    path.write_text('description = """two\nlines with "quotes" and \\\\ backslash"""\n')
+    first = cli("config", "check", path)
+    assert first.exit_code == 0, first.stderr
+    again = tmp_path / "again.toml"
+    again.write_text(first.stdout)
+    second = cli("config", "check", again)
+    assert second.exit_code == 0, second.stderr
+    assert second.stdout == first.stdout
+
+
+def test_empty_config_uses_consistent_defaults(cli, tmp_path):
+    """An empty file means every default: the Tab. 2 sail, which must run (no buckling)."""
+    path = tmp_path / "empty.toml"
+    path.write_text("")
+    res = cli("modes", path, "--json", "--count", "2")
+    assert res.exit_code == 0, res.stderr
+    assert json.loads(res.stdout)["frequencies_rad_s"][0] == pytest.approx(0.0555093, rel=1e-5)

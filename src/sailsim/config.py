@@ -9,6 +9,7 @@ prints a preset to start from.
 
 from __future__ import annotations
 
+import json
 import math
 import tomllib
 from importlib import resources
@@ -20,10 +21,13 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from .errors import ConfigError
 from .params import SailParameters
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+# strict: a TOML string ("0.02") or boolean is an error, not a silently converted number
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False, strict=True)]
 PositiveInt = Annotated[int, Field(ge=1, strict=True)]
+# boom lengths: a generous physical range that keeps EI/L³ and μL² representable
+BoomLength = Annotated[float, Field(ge=1e-3, le=1e5, allow_inf_nan=False, strict=True)]
 
 PRESETS = ("paper-validation", "paper-deployment", "paper-deployment-symmetric", "paper-stability")
 BOOM_NAMES = ("a", "b", "c", "d")
@@ -51,7 +55,8 @@ class ModelConfig(_Section):
     membrane_modes: PositiveInt = 16
     membrane_basis: Literal["square-sine", "clamped-triangle"] = "square-sine"
     layout: Literal["full-sail", "single-quadrant"] = "full-sail"
-    boom_preload: bool = True
+    # off by default, like Tab. 2: at the default 100 kPa the preload buckles 70 m booms
+    boom_preload: bool = False
     # L0; omitted = the current length (modal, stability) or L(0) (deployment)
     prestress_reference_length_m: PositiveFloat | None = None
     quadrature_order: Annotated[int, Field(ge=2, strict=True)] | None = None
@@ -69,7 +74,7 @@ class ModelConfig(_Section):
 
 
 class ModesConfig(_Section):
-    length_m: PositiveFloat = 50.0 * math.sqrt(2.0)
+    length_m: BoomLength = 50.0 * math.sqrt(2.0)
     count: PositiveInt = 6
 
 
@@ -77,8 +82,8 @@ class CosineProfileConfig(_Section):
     """L = L0 + (L1 − L0)/2 · (1 − cos(π t/t_f)) (the paper's profile)."""
 
     kind: Literal["cosine"] = "cosine"
-    initial_length_m: PositiveFloat = 10.0
-    final_length_m: PositiveFloat = 15.0
+    initial_length_m: BoomLength = 10.0
+    final_length_m: BoomLength = 15.0
     duration_s: PositiveFloat = 15.0
 
 
@@ -86,7 +91,7 @@ class ConstantRateProfileConfig(_Section):
     """L = L0 + L̇ t; a negative rate retracts."""
 
     kind: Literal["constant-rate"]
-    initial_length_m: PositiveFloat
+    initial_length_m: BoomLength
     rate_m_s: FiniteFloat
     duration_s: PositiveFloat
 
@@ -95,8 +100,8 @@ class TrapezoidalProfileConfig(_Section):
     """Rate ramps up over ``ramp_s``, coasts, ramps down over ``ramp_s`` (L0 → L1)."""
 
     kind: Literal["trapezoidal"]
-    initial_length_m: PositiveFloat
-    final_length_m: PositiveFloat
+    initial_length_m: BoomLength
+    final_length_m: BoomLength
     duration_s: PositiveFloat
     ramp_s: PositiveFloat
 
@@ -181,7 +186,7 @@ class CriticalSearchConfig(_Section):
     """Where ``sailsim stability critical`` and ``boundary`` look for the critical prestress:
     max Re λ on ``num`` points from ``from_pa`` to ``to_pa``, refined to ``tolerance_pa``."""
 
-    length_m: PositiveFloat = 100.0
+    length_m: BoomLength = 100.0
     from_pa: NonNegativeFloat = 10.0
     to_pa: PositiveFloat = 1000.0
     num: Annotated[int, Field(ge=2, strict=True)] = 100
@@ -213,7 +218,7 @@ class BoundaryRatesConfig(_Section):
 
 
 class StabilityConfig(_Section):
-    lengths_m: list[PositiveFloat] = Field(default=[40.0, 60.0, 80.0, 100.0], min_length=1)
+    lengths_m: list[BoomLength] = Field(default=[40.0, 60.0, 80.0, 100.0], min_length=1)
     prestress: PrestressRangeConfig = Field(default_factory=PrestressRangeConfig)
     critical: CriticalSearchConfig = Field(default_factory=CriticalSearchConfig)
     boundary: BoundaryRatesConfig = Field(default_factory=BoundaryRatesConfig)
@@ -330,12 +335,16 @@ def load_preset(name: str) -> SailConfig:
 
 def read_toml(path: str | Path) -> dict[str, Any]:
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(f"config file {str(path)!r} is a directory")
     if not path.is_file():
         raise ConfigError(f"config file {str(path)!r} does not exist")
     try:
         return tomllib.loads(path.read_text("utf-8"))
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(f"config file {str(path)!r} is not valid TOML: {err}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"config file {str(path)!r} is not UTF-8 text") from None
 
 
 def load(path: str | Path) -> SailConfig:
@@ -380,7 +389,7 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, (int, float)):
         return repr(value)
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return json.dumps(value, ensure_ascii=False)  # JSON string escapes are valid TOML
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     raise TypeError(f"cannot write {type(value).__name__} to TOML")

@@ -37,13 +37,21 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
         raise SailsimError(f"output directory {str(parent)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
+    if target.is_dir():
+        raise SailsimError(f"output {str(target)!r} is a directory, expected a file name")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
+    except OSError as exc:
+        raise SailsimError(f"cannot write {str(target)!r}: {exc.strerror}") from None
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         yield tmp_path
         os.chmod(tmp_path, default_mode())
-        os.replace(tmp_path, target)
+        try:
+            os.replace(tmp_path, target)
+        except OSError as exc:
+            raise SailsimError(f"cannot write {str(target)!r}: {exc.strerror}") from None
     finally:
         if tmp_path.exists():
             tmp_path.unlink()

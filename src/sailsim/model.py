@@ -75,6 +75,8 @@ def build_constants(integrals: QuadrantIntegrals, layout: Layout) -> SystemConst
 def _check_length(length: float) -> None:
     if not np.isfinite(length) or length <= 0:
         raise ValueError(f"boom length must be a finite positive number of metres, got {length}")
+    if not 1e-30 < length < 1e30:  # EI/L³ and μL² must stay representable
+        raise ValueError(f"boom length {length} m is outside the representable range")
 
 
 @dataclass(frozen=True)

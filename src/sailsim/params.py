@@ -30,7 +30,8 @@ class SailParameters:
     membrane_thickness: float = 1e-5
     tip_prestress: float = 1e5
     prestress_reference_length: float | None = None
-    boom_preload: bool = True
+    # off by default: with the default (Tab. 2) 100 kPa the preload buckles 70 m booms
+    boom_preload: bool = False
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -39,7 +40,9 @@ class SailParameters:
                 f.name == "prestress_reference_length" and value is None
             ):
                 continue
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"{f.name} must be a number, got {value!r}")
+            if not math.isfinite(value):
                 raise ValueError(f"{f.name} must be a finite number, got {value!r}")
             if f.name == "tip_prestress":
                 if value < 0:

@@ -79,7 +79,13 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from .symmetry import CyclicSymmetry, block_dft, is_block_circulant, sail_cyclic_symmetry
+from .symmetry import (
+    CIRCULANT_RTOL,
+    CyclicSymmetry,
+    block_dft,
+    is_block_circulant,
+    sail_cyclic_symmetry,
+)
 
 # SciPy is imported where it is needed (pencil, left eigenvectors, assignment, brentq): the
 # tracking a pool worker runs needs NumPy's LAPACK only, and the worker starts 0.2 s faster.
@@ -95,9 +101,6 @@ Method = Literal["auto", "dense", "symmetric"]
 GROWTH_RTOL = 1e-9
 #: An eigenvalue counts as real (a divergence) when |Im λ| ≤ REAL_RTOL · max|λ|.
 REAL_RTOL = 1e-9
-#: Largest relative deviation from block-circulant structure accepted for the symmetric path
-#: (the constants of the full sail are block circulant bit for bit).
-CIRCULANT_RTOL = 1e-12
 #: ``symmetry_class`` of a branch solved without the symmetry reduction.
 NO_CLASS = -1
 

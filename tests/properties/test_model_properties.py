@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from sailsim import SailModel, SailParameters
 
-MODEL = SailModel.build(SailParameters(prestress_reference_length=10.0), 3, 9)
+MODEL = SailModel.build(SailParameters(prestress_reference_length=10.0, boom_preload=True), 3, 9)
 
 lengths = st.floats(1.0, 200.0)
 rates = st.floats(-2.0, 2.0)
@@ -38,6 +38,9 @@ def test_boom_preload_only_softens(L, sigma):
     matrix with weight s ≥ 0), so it can only lower xᵀK_eq x (MODEL.md §2, §5)."""
     on = MODEL.with_parameters(tip_prestress=sigma, boom_preload=True)
     off = MODEL.with_parameters(tip_prestress=sigma, boom_preload=False)
-    diff = on.matrices(L)[2] - off.matrices(L)[2]
-    eig = np.linalg.eigvalsh(0.5 * (diff + diff.T))
+    preload = on.components(L)["K_BU_preload"]
+    eig = np.linalg.eigvalsh(preload)
     assert eig.max() <= 1e-12 * max(np.abs(eig).max(), 1e-300)
+    # and it is exactly what switching the preload on adds to K_eq (round-off of K's size)
+    diff = on.matrices(L)[2] - off.matrices(L)[2]
+    np.testing.assert_allclose(diff, preload, atol=1e-13 * np.abs(off.matrices(L)[2]).max())

@@ -29,6 +29,32 @@ def echo_json(obj: Any) -> None:
     typer.echo(json.dumps(obj, indent=2, allow_nan=False))
 
 
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".eps")
+
+
+def check_output(option: str, path: str | Path | None, suffixes: tuple[str, ...] = ()) -> None:
+    """Refuse an output path before any work is done: missing or read-only directory, an
+    existing directory as target, or a suffix outside ``suffixes`` (when given)."""
+    import os
+
+    from ..errors import SailsimError
+
+    if path is None:
+        return
+    path = Path(path)
+    parent = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise SailsimError(f"{option} = {str(path)!r}: is a directory, expected a file name")
+    if not parent.is_dir():
+        raise SailsimError(f"{option} = {str(path)!r}: directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise SailsimError(f"{option} = {str(path)!r}: directory {str(parent)!r} is not writable")
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise SailsimError(
+            f"{option} = {str(path)!r}: the file name must end in one of {', '.join(suffixes)}"
+        )
+
+
 def save_figure(fig, path: str | Path, **kwargs) -> None:
     """Save a matplotlib figure atomically (format from the target's suffix)."""
     import matplotlib.pyplot as plt
@@ -73,7 +99,7 @@ def run_cli(entry: Callable[[], Any]) -> None:
             sys.exit(0)
         typer.echo(f"error: {_usage_message(exc)}", err=True)
         sys.exit(exc.exit_code)
-    except (SailsimError, FileNotFoundError, IsADirectoryError, PermissionError) as exc:
+    except (SailsimError, OSError, UnicodeDecodeError) as exc:
         typer.echo(f"error: {exc}", err=True)
         sys.exit(2)
     except KeyboardInterrupt:

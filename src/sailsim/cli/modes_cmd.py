@@ -9,7 +9,7 @@ import typer
 from .. import config as cfg
 from ..errors import SailsimError
 from ..modal import ModalError, modes
-from .app import app, echo_json, save_figure
+from .app import FIGURE_SUFFIXES, app, check_output, echo_json, save_figure
 
 
 @app.command("modes")
@@ -26,6 +26,7 @@ def modes_command(
     plot: Path | None = typer.Option(None, help="draw the first six mode shapes to FILE.png"),
 ) -> None:
     """Natural frequencies of the constant-length sail (default preset: paper-validation)."""
+    check_output("--plot", plot, FIGURE_SUFFIXES)
     conf = cfg.resolve(
         config_file,
         preset,
@@ -41,8 +42,10 @@ def modes_command(
     model = conf.build_model()
     try:
         result = modes(model, conf.modes.length_m, max(conf.modes.count, 6 if plot else 1))
-    except (ModalError, ValueError) as exc:
+    except ModalError as exc:
         raise SailsimError(str(exc)) from None
+    except ValueError as exc:
+        raise SailsimError(f"modes.count = {conf.modes.count}: {exc}") from None
     n = conf.modes.count
     omega = result.angular_frequencies[:n]
     if plot is not None:

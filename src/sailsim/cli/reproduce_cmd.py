@@ -23,8 +23,15 @@ def reproduce_command(
 
     if scheduler is not None and "://" not in scheduler:
         raise SailsimError(f"--scheduler = {scheduler!r}: expected an address like tcp://HOST:PORT")
+    import os
+
     if out.exists() and not out.is_dir():
         raise SailsimError(f"--out = {str(out)!r}: exists and is not a directory")
+    parent = out.resolve().parent
+    if not parent.is_dir():
+        raise SailsimError(f"--out = {str(out)!r}: directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise SailsimError(f"--out = {str(out)!r}: directory {str(parent)!r} is not writable")
     index = build(out, quick=quick, scheduler=scheduler, progress=not quiet)
     if not quiet:
         print(f"report written: open {index}", file=sys.stderr)

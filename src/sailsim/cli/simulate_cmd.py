@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from .. import config as cfg
-from .app import app, save_figure
+from .app import FIGURE_SUFFIXES, app, check_output, save_figure
 
 
 @app.command("simulate")
@@ -37,6 +37,10 @@ def simulate_command(
     from ..results import write_result
     from ..simulate import SimulationError, model_from_config, simulate_config
 
+    check_output("--out", out)
+    check_output("--plot", plot, FIGURE_SUFFIXES)
+    check_output("--snapshots", snapshots, FIGURE_SUFFIXES)
+    check_output("--animate", animate, (".gif", ".mp4"))
     conf = cfg.resolve(
         config_file,
         preset,

@@ -11,7 +11,7 @@ import typer
 
 from .. import config as cfg
 from ..errors import ConfigError, SailsimError
-from .app import app, echo_json, save_figure
+from .app import FIGURE_SUFFIXES, app, check_output, echo_json, save_figure
 
 stability_app = typer.Typer(
     help="Frozen-eigenvalue stability: eigenvalues, sweeps, critical prestress, boundary.",
@@ -78,6 +78,8 @@ def _method(method: str) -> str:
 def _positive(option: str, value: float | None) -> float | None:
     if value is not None and not (np.isfinite(value) and value > 0):
         raise ConfigError(f"{option} = {value!r}: must be a finite number > 0")
+    if value is not None and option in ("--length", "--lengths") and not 1e-3 <= value <= 1e5:
+        raise ConfigError(f"{option} = {value!r}: boom lengths must lie in 1e-3 … 1e5 m")
     return value
 
 
@@ -229,6 +231,13 @@ def sweep_command(
     if param not in SWEEP_PARAMS:
         raise ConfigError(f"--param = {param!r}: expected one of {', '.join(SWEEP_PARAMS)}")
     name = SWEEP_PARAMS[param]
+    check_output("--out", out)
+    check_output("--plot", plot, FIGURE_SUFFIXES)
+    if plot is not None and name != "prestress":
+        raise SailsimError(
+            f"--plot with --param = {param!r}: the figure draws eigenvalues against prestress; "
+            "use --param prestress"
+        )
     rng = conf.stability.prestress
     if name == "prestress":
         lo = rng.from_pa if from_ is None else from_
@@ -248,6 +257,12 @@ def sweep_command(
         "membrane_density": _float_list("--membrane-density", membrane_density)
         or [chosen.membrane_density_kg_m2 if chosen else conf.membrane.areal_density_kg_m2],
     }
+    for v in values["length"]:
+        _positive("--lengths", v)
+    for v in values["membrane_density"]:
+        _positive("--membrane-density", v)
+    for v in values["prestress"]:
+        _nonnegative("--prestress", v)
     option = {"rate": rates, "length": lengths, "prestress": prestress,
               "membrane_density": membrane_density}[name]  # fmt: skip
     if option is not None:
@@ -276,13 +291,14 @@ def sweep_command(
     if plot is not None:
         from ..plotting.stability import plot_eigenvalue_sweep
 
-        if name != "prestress":
-            raise SailsimError("--plot draws eigenvalues against prestress: use --param "
-                               "prestress")  # fmt: skip
         save_figure(plot_eigenvalue_sweep(ds, conf.stability.distinct_eigenvalues), plot)
         typer.echo(f"figure written to {plot}")
+    from ..stability import GROWTH_RTOL
+
     growth = ds["growth_rate"]
-    unstable = int((growth > 0).sum())
+    # rounding at L̇ = 0 leaves Re λ ~ 1e-13: count growth only above GROWTH_RTOL · max|λ|
+    scale = np.hypot(ds["eigenvalue_real"], ds["eigenvalue_imag"]).max("branch")
+    unstable = int((growth > GROWTH_RTOL * scale).sum())
     typer.echo(f"{growth.size} points, {unstable} with max Re λ > 0; max Re λ over the grid "
                f"= {float(growth.max()):.4e} 1/s")  # fmt: skip
 
@@ -383,6 +399,8 @@ def boundary_command(
     from ..stability import stability_boundary
     from ..sweep import open_runner, write_netcdf
 
+    check_output("--out", out)
+    check_output("--plot", plot, FIGURE_SUFFIXES)
     conf = _conf(config_file, preset)
     chosen = _case(conf, case)
     crit, b = conf.stability.critical, conf.stability.boundary
