@@ -12,7 +12,8 @@ from sailsim.params import SailParameters
 
 @pytest.fixture(scope="module")
 def model():
-    return SailModel.build(SailParameters(prestress_reference_length=10.0, boom_preload=True), 4, 16)
+    params = SailParameters(prestress_reference_length=10.0, boom_preload=True)
+    return SailModel.build(params, 4, 16)
 
 
 def test_mapping_table_is_papers_table_1():
