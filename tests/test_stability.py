@@ -11,6 +11,7 @@ import scipy.linalg
 from sailsim import load_preset
 from sailsim.modal import modes
 from sailsim.stability import (
+    REAL_RTOL,
     critical_prestress,
     critical_rate,
     distinct_indices,
@@ -20,6 +21,7 @@ from sailsim.stability import (
     sort_line,
     track_line,
 )
+from sailsim.sweep import distinct_branches, sweep
 
 LIGHT, HEAVY = 1.39e-2, 1.39e-1
 
@@ -99,9 +101,9 @@ def test_paper_qualitative_stability_pattern(model, name, density, rates):
     """Reference: the paper's Figs. 5–6 (MODEL.md §9), on the paper-stability preset.
 
     Lowest rate: no Re λ > 0 for 100–500 Pa. Middle rate: no Re λ > 0 either, but the first
-    (lowest-frequency) mode's frequency vanishes somewhere in the range (min |Im λ| = 0:
-    a real eigenvalue pair) while its real part stays negative. Highest rate: unstable below
-    a critical prestress inside 100–500 Pa.
+    mode's frequency vanishes somewhere in the range (its tracked branch, the first distinct
+    one as the paper plots it, has |Im λ| ≤ REAL_RTOL·max|λ|: a real pair) while its real
+    part stays negative. Highest rate: unstable below a critical prestress inside 100–500 Pa.
 
     Sampling: 41 prestresses (10 Pa apart) at L = 100 m. One length suffices because the
     crossing prestress does not depend on L when L0 = L (test below; Re λ only scales as
@@ -116,13 +118,16 @@ def test_paper_qualitative_stability_pattern(model, name, density, rates):
                for s in sigmas]  # fmt: skip
         growth = np.array([v.real.max() for v in lam])
         assert growth.max() < 0, f"{name} L̇ = {rate}: unstable at {sigmas[growth >= 0]}"
-        lowest_freq = np.array([np.abs(v.imag).min() for v in lam])
+        ds = sweep(model, prestress=sigmas, rate=rate, length=100.0, membrane_density=density,
+                   track="prestress", executor="serial")  # fmt: skip
+        first = distinct_branches(ds, 1).sel(mode=1)
+        scale = np.abs(np.asarray(lam)).max(axis=1)
+        real_pair = np.abs(first["distinct_imag"].values) <= REAL_RTOL * scale
         if rate == mid:
-            real_pair = lowest_freq == 0.0
             assert real_pair.any(), f"{name} L̇ = {rate}: the first frequency never vanishes"
-            # the real eigenvalues there have negative real parts (growth < 0 everywhere)
+            assert np.all(first["distinct_real"].values[real_pair] < 0)
         else:
-            assert lowest_freq.min() > 0, f"{name} L̇ = {rate}: a frequency vanishes"
+            assert not real_pair.any(), f"{name} L̇ = {rate}: the first frequency vanishes"
     crit = critical_prestress(model, 100.0, high, membrane_density=density,
                               search=(100.0, 500.0), num=41)  # fmt: skip
     assert crit.status == "crossing"
