@@ -82,9 +82,12 @@ def test_local_pool_and_dask_cluster_give_identical_results(model):
     local = sweep(model, **GRID, executor="local", workers=2, chunk_size=2)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster:  # fmt: skip
+        # by address, as `--scheduler tcp://…` does: no default client exists then
+        by_address = sweep(model, **GRID, executor=cluster.scheduler_address, chunk_size=2)
         with distributed.Client(cluster) as client:
             dask = sweep(model, **GRID, executor=client, chunk_size=2)
     xr.testing.assert_identical(local, dask)
+    xr.testing.assert_identical(local, by_address)
 
 
 def test_netcdf_round_trip_and_distinct_branches(serial, tmp_path):

@@ -148,7 +148,8 @@ class Runner:
 
             futures = [self.backend.submit(fn, *args, pure=False) for args in tasks]
             index = {f.key: i for i, f in enumerate(futures)}
-            for f in as_completed(futures):
+            # the client need not be the default one (open_runner makes it non-default)
+            for f in as_completed(futures, loop=self.backend.loop):
                 yield index[f.key], f.result()
             return
         # workers spawned here skip the main script only for sailsim's own task functions
