@@ -15,7 +15,6 @@ from sailsim.profiles import ConstantRateProfile, CosineProfile, profile_from_co
 from sailsim.results import read_result, write_result
 from sailsim.simulate import (
     SimulationError,
-    coefficient_series,
     energies,
     model_from_config,
     simulate,
@@ -32,13 +31,14 @@ def paper():
     return conf, model, initial_state_from_config(model, conf.deployment)
 
 
-def test_coefficient_series_matches_model_coefficients(paper):
-    """Reference: SailModel.coefficients (the scalar formula); the vectorised copy must agree
-    to round-off (1e-14 relative) at random (L, L̇, L̈)."""
+def test_coefficients_on_arrays_match_scalar_evaluation(paper):
+    """Reference: SailModel.coefficients at one instant (itself checked against the assembled
+    matrices in test_model); evaluated on arrays of instants, as the integrator does, each row
+    must agree to round-off (1e-14 relative) at random (L, L̇, L̈)."""
     _, model, _ = paper
     rng = np.random.default_rng(3)
     L, Ld, Ldd = rng.uniform(5, 60, 7), rng.uniform(-1, 1, 7), rng.uniform(-0.5, 0.5, 7)
-    series = coefficient_series(model, L, Ld, Ldd)
+    series = model.coefficients(L, Ld, Ldd)
     for i in range(7):
         for got, ref in zip(series, model.coefficients(L[i], Ld[i], Ldd[i]), strict=True):
             np.testing.assert_allclose(got[i], ref, rtol=1e-14, atol=0)

@@ -137,31 +137,40 @@ class SailModel:
 
     # -- matrices -------------------------------------------------------------------------
     def coefficients(
-        self, length: float, rate: float = 0.0, acceleration: float = 0.0
+        self, length, rate=0.0, acceleration=0.0
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Scalar weights (c_M, c_G, c_K) with M_eq = Σ c_M[i] U_i, K_eq = Σ c_K[i] U_i and
-        G_eq = Σ c_G[i] (U_i or its skew part, see :meth:`gyroscopic_constants`)."""
-        _check_length(length)
+        G_eq = Σ c_G[i] (U_i or its skew part, see :meth:`gyroscopic_constants`).
+
+        Scalars give arrays of shape (9,); arrays of (L, L̇, L̈) (broadcast together) give
+        shape (..., 9), one row per instant, for the time integrators."""
+        L, Ld, Ldd = np.broadcast_arrays(*(np.asarray(x, dtype=float)
+                                           for x in (length, rate, acceleration)))  # fmt: skip
+        if L.ndim == 0:
+            _check_length(float(L))
+        elif not (np.isfinite(L).all() and (L > 0).all()):
+            raise ValueError("boom length must be a finite positive number of metres")
         p = self.params
         rho, mu = p.boom_linear_density, p.membrane_areal_density
-        L, Ld, Ldd = float(length), float(rate), float(acceleration)
-        L0 = p.reference_length(L)
+        L0 = L if p.prestress_reference_length is None else p.prestress_reference_length
         pre = p.tip_prestress * p.boom_cross_section_area / L0 if p.boom_preload else 0.0
-        c_m = np.array([mu * L * L, 0, 0, 0, rho * L, 0, 0, 0, 0])
+        z = np.zeros_like(L)
+        c_m = np.stack([mu * L * L, z, z, z, rho * L, z, z, z, z], axis=-1)
         # G_eq = 2μLL̇ U_aa + ρL̇ U_m + μLL̇ (U_ab − U_abᵀ) + ρL̇ (U_g − U_gᵀ)
-        c_g = np.array([2 * mu * L * Ld, mu * L * Ld, 0, 0, rho * Ld, rho * Ld, 0, 0, 0])
-        c_k = np.array(
+        c_g = np.stack([2 * mu * L * Ld, mu * L * Ld, z, z, rho * Ld, rho * Ld, z, z, z], axis=-1)
+        c_k = np.stack(
             [
-                0.0,
+                z,
                 mu * (Ld * Ld + L * Ldd),
                 -mu * Ld * Ld,
-                p.tip_prestress * p.membrane_thickness * L / L0,
-                0.0,
+                p.tip_prestress * p.membrane_thickness * L / L0 + z,
+                z,
                 rho * Ldd,
                 -rho * Ld * Ld / L,
-                -pre,
+                -pre + z,
                 p.boom_bending_stiffness / L**3,
-            ]
+            ],
+            axis=-1,
         )
         return c_m, c_g, c_k
 

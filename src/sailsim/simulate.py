@@ -207,43 +207,9 @@ def _distinct(mk: np.ndarray, g: np.ndarray):
     return stack, (np.arange(mk.shape[0]), np.array(g_index))
 
 
-def coefficient_series(model: SailModel, length, rate, acceleration):
-    """:meth:`SailModel.coefficients` evaluated on arrays: (c_M, c_G, c_K), each (n, 9).
-
-    A vectorised copy of the scalar formula (MODEL.md §5, §7) for speed; the tests check it
-    against :meth:`SailModel.coefficients` at random points."""
-    p = model.params
-    L = np.asarray(length, dtype=float)
-    Ld = np.asarray(rate, dtype=float)
-    Ldd = np.asarray(acceleration, dtype=float)
-    if not (np.isfinite(L).all() and (L > 0).all()):
-        raise ValueError("boom length must be a finite positive number of metres")
-    rho, mu = p.boom_linear_density, p.membrane_areal_density
-    L0 = p.prestress_reference_length if p.prestress_reference_length is not None else L
-    pre = p.tip_prestress * p.boom_cross_section_area / L0 if p.boom_preload else 0.0 * L
-    z = np.zeros_like(L)
-    c_m = np.stack([mu * L * L, z, z, z, rho * L, z, z, z, z], axis=-1)
-    c_g = np.stack([2 * mu * L * Ld, mu * L * Ld, z, z, rho * Ld, rho * Ld, z, z, z], axis=-1)
-    c_k = np.stack(
-        [
-            z,
-            mu * (Ld * Ld + L * Ldd),
-            -mu * Ld * Ld,
-            p.tip_prestress * p.membrane_thickness * L / L0 + z,
-            z,
-            rho * Ldd,
-            -rho * Ld * Ld / L,
-            -pre + z,
-            p.boom_bending_stiffness / L**3,
-        ],
-        axis=-1,
-    )
-    return c_m, c_g, c_k
-
-
 def energies(model: SailModel, q, qdot, length, rate, acceleration):
     """(T, V) of MODEL.md §5 for states q, q̇ (n_samples, n̄) at the given L, L̇, L̈."""
-    c_m, c_g, c_k = coefficient_series(model, length, rate, acceleration)
+    c_m, c_g, c_k = model.coefficients(length, rate, acceleration)
     U = model.constants.stack
     q = np.atleast_2d(q)
     qdot = np.atleast_2d(qdot)
@@ -361,7 +327,7 @@ def simulate(
     while done < n_steps and status == kernels.OK:
         m = min(chunk, n_steps - done)
         t_next = (done + 1 + np.arange(m)) * dt
-        c_m, c_g, c_k = coefficient_series(model, *profile.evaluate(t_next))
+        c_m, c_g, c_k = model.coefficients(*profile.evaluate(t_next))
         k = m // output_every
         view_q, view_v = out_q[saved : saved + k], out_v[saved : saved + k]
         if method == "symmetric":
