@@ -332,7 +332,7 @@ def step_pieces(repeat: int) -> None:
                 for p in range(out.shape[0]):
                     out[p] += w * u[p]
 
-    case = NewmarkCase(16, 5)
+    case = NewmarkCase(int(__import__("os").environ.get("PIECES_N", "16")), 5)
     model = case.model
     data = arrow_constants(model.constants.stack, model.gyroscopic_constants(), model.dofs)
     solver = BorderedSolver(case.S, data.border, data.blocks)

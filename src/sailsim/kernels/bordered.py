@@ -29,33 +29,20 @@ from .jit import jit
 
 @jit(inline="always")
 def _row4(W, i, first, last, idx, val, scale):
-    """W[i, :4] = scale · (W[i, :4] − Σ_p val[p] W[idx[p], :4]), p in first … last − 1: two
-    sets of accumulators, so that consecutive entries do not wait on each other's sums."""
+    """W[i, :4] = scale · (W[i, :4] − Σ_p val[p] W[idx[p], :4]), p in first … last − 1. With
+    unsigned pointers and indices (``linalg.bordered._INDEX``) numba drops its negative-index
+    guards and LLVM makes the four columns one vector operation."""
     a0, a1, a2, a3 = W[i, 0], W[i, 1], W[i, 2], W[i, 3]
-    b0 = b1 = b2 = b3 = W[i, 0] * 0.0
-    p = first
-    while p + 1 < last:
-        f, j = val[p], idx[p]
-        g, k = val[p + 1], idx[p + 1]
-        a0 -= f * W[j, 0]
-        a1 -= f * W[j, 1]
-        a2 -= f * W[j, 2]
-        a3 -= f * W[j, 3]
-        b0 -= g * W[k, 0]
-        b1 -= g * W[k, 1]
-        b2 -= g * W[k, 2]
-        b3 -= g * W[k, 3]
-        p += 2
-    if p < last:
+    for p in range(first, last):
         f, j = val[p], idx[p]
         a0 -= f * W[j, 0]
         a1 -= f * W[j, 1]
         a2 -= f * W[j, 2]
         a3 -= f * W[j, 3]
-    W[i, 0] = (a0 + b0) * scale
-    W[i, 1] = (a1 + b1) * scale
-    W[i, 2] = (a2 + b2) * scale
-    W[i, 3] = (a3 + b3) * scale
+    W[i, 0] = a0 * scale
+    W[i, 1] = a1 * scale
+    W[i, 2] = a2 * scale
+    W[i, 3] = a3 * scale
 
 
 @jit
@@ -97,6 +84,36 @@ def _triangular_solves(W, start, pstart, l_ptr, l_idx, l_val, u_ptr, u_idx, u_va
             d = u_dinv[start + i]
             for m in range(c):
                 W[i, m] *= d
+
+
+@jit
+def dense_lu(a, piv):
+    """LU with partial pivoting of the square ``a`` in place, as LAPACK's getrf (row k swapped
+    with piv[k], 0-based, in order; unit lower L below the diagonal, U on and above it), for
+    :func:`_dense_lu_solve`. Returns True if a pivot is exactly zero (singular)."""
+    n = a.shape[0]
+    singular = False
+    for k in range(n):
+        p, big = k, abs(a[k, k])
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > big:
+                p, big = i, abs(a[i, k])
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                t = a[k, j]
+                a[k, j] = a[p, j]
+                a[p, j] = t
+        d = a[k, k]
+        if d == 0.0:
+            singular = True
+            continue
+        for i in range(k + 1, n):
+            f = a[i, k] / d
+            a[i, k] = f
+            for j in range(k + 1, n):
+                a[i, j] -= f * a[k, j]
+    return singular
 
 
 @jit

@@ -39,33 +39,21 @@ def _local_product(lp_ptr, lp_idx, val, xl, loc, y):
     """y += Σ_s P_s A xl_s over the quadrants s: A the local matrix of values ``val`` on the
     pattern (lp_ptr, lp_idx), xl the local vectors side by side (:func:`_gather`)."""
     quads, nl = loc.shape[0], loc.shape[1]
-    if quads == 4:  # two sets of accumulators: consecutive entries do not wait on each other
+    if quads == 4:
+        # with unsigned lp_ptr and lp_idx numba drops its negative-index guards and LLVM turns
+        # the four quadrants into one vector operation (2.3× faster than with int64 indices)
         for i in range(nl):
             a0 = a1 = a2 = a3 = 0.0
-            b0 = b1 = b2 = b3 = 0.0
-            p, last = lp_ptr[i], lp_ptr[i + 1]
-            while p + 1 < last:
-                f, j = val[p], lp_idx[p]
-                g, k = val[p + 1], lp_idx[p + 1]
-                a0 += f * xl[j, 0]
-                a1 += f * xl[j, 1]
-                a2 += f * xl[j, 2]
-                a3 += f * xl[j, 3]
-                b0 += g * xl[k, 0]
-                b1 += g * xl[k, 1]
-                b2 += g * xl[k, 2]
-                b3 += g * xl[k, 3]
-                p += 2
-            if p < last:
+            for p in range(lp_ptr[i], lp_ptr[i + 1]):
                 f, j = val[p], lp_idx[p]
                 a0 += f * xl[j, 0]
                 a1 += f * xl[j, 1]
                 a2 += f * xl[j, 2]
                 a3 += f * xl[j, 3]
-            y[loc[0, i]] += a0 + b0
-            y[loc[1, i]] += a1 + b1
-            y[loc[2, i]] += a2 + b2
-            y[loc[3, i]] += a3 + b3
+            y[loc[0, i]] += a0
+            y[loc[1, i]] += a1
+            y[loc[2, i]] += a2
+            y[loc[3, i]] += a3
     else:
         for i in range(nl):
             for s in range(quads):
@@ -155,6 +143,13 @@ def newmark_bordered(
     rtol,
     max_sweeps,
     history,
+    r_parts,
+    r_pos,
+    x_parts,
+    x_pos,
+    z_parts,
+    s_ref,
+    gram,
 ):
     """Advance ``q, v, a`` (in place) over the steps of the coefficient rows; save every
     ``out_every``-th state into ``out_q, out_v``.
@@ -166,7 +161,17 @@ def newmark_bordered(
     every local coordinate; ``packed`` the bordered factor of the reference S. Step ``step``
     of the rows is step ``step0 + step`` of the output count. Returns (steps done, status,
     sweeps): status OK, NON_FINITE (the next state would not be finite) or STALE (the reference
-    is too far from S at the next step: refactor there and call again with ``fresh``)."""
+    is too far from S at the next step: refactor there and call again with ``fresh``).
+
+    The preconditioner of a step is the reference's block factors scaled by α (the
+    least-squares fit of the step's block values to the reference's, from ``gram`` (n_l, n_l),
+    the Frobenius products of the constants' membrane parts, and ``s_ref`` (n_l), the
+    reference's weights of the local constants) with the step's exact border: rows
+    Σ s_k ``r_parts[k]``, columns Σ (s_k/α) ``x_parts[k]`` (each gathered into the packed
+    layout through ``r_pos``, ``x_pos``: the blocks that share one factor share these values,
+    in another column order) and Schur complement
+    S_BB − Σ s_k s_l ``z_parts[k, l]`` / α (:meth:`sailsim.linalg.BorderedSolver.border_terms`),
+    factored anew at every step (n_border² entries)."""
     n = q.shape[0]
     quads, nl = loc.shape[0], loc.shape[1]
     n_l, nnz = lp_val.shape[0], lp_val.shape[1]
@@ -186,32 +191,42 @@ def newmark_bordered(
     v_star = np.empty(n)
     r = np.empty(n)
     x = np.empty(n)
-    dirs = np.empty((max_sweeps + 2, n))
-    images = np.empty((max_sweeps + 2, n))
+    dirs = np.empty((max_sweeps + history, n))
+    images = np.empty((max_sweeps + history, n))
     work = np.empty(n)
     border_rhs = np.empty((nb, 1))
+    rhs = np.empty(n)
+    s_loc = np.empty(n_l)
+    r_t = np.empty(r_pos.shape[0])
+    x_t = np.empty(x_pos.shape[0])
+    r_0 = np.empty(r_parts.shape[1])
+    x_0 = np.empty(x_parts.shape[1])
+    schur_t = np.empty((nb, nb))
+    piv_t = np.empty(nb, dtype=np.int64)
+    pk = packed[:1] + (schur_t, piv_t) + packed[3:17] + (r_t,) + packed[18:21] + (x_t,)
+    den = 0.0
+    for c in range(n_l):
+        for e in range(n_l):
+            den += gram[c, e] * s_ref[c] * s_ref[e]
     saved = 0
     sweeps = 0
     for step in range(coef_m.shape[0]):
         cm, cg, ck = coef_m[step, local], coef_g[step, local], coef_k[step, local]
         bm, bg, bk = coef_m[step], coef_g[step], coef_k[step]
-        # the local and boom–boom values of G, K and S at t_{n+1}
+        # the local and boom–boom values of G, K and S at t_{n+1}, in one pass over the constants
+        for c in range(n_l):
+            s_loc[c] = cm[c] + gdt * cg[c] + bdt2 * ck[c]
         g_val[:] = 0.0
         k_val[:] = 0.0
         s_val[:] = 0.0
         for c in range(n_l):
-            wg, wk = cg[c], ck[c]
-            ws = cm[c] + gdt * wg + bdt2 * wk
+            wg, wk, ws = cg[c], ck[c], s_loc[c]
             u = lp_val[c]
-            if wg != 0.0:
-                for p in range(nnz):
-                    g_val[p] += wg * u[p]
-            if wk != 0.0:
-                for p in range(nnz):
-                    k_val[p] += wk * u[p]
-            if ws != 0.0:
-                for p in range(nnz):
-                    s_val[p] += ws * u[p]
+            for p in range(nnz):
+                f = u[p]
+                g_val[p] += wg * f
+                k_val[p] += wk * f
+                s_val[p] += ws * f
         for i in range(nb):
             for j in range(nb):
                 gs = 0.0
@@ -225,6 +240,35 @@ def newmark_bordered(
                 g_bb[i, j] = gs
                 k_bb[i, j] = ks
                 s_bb[i, j] = ms + gdt * gs + bdt2 * ks
+        # the preconditioner: the reference's blocks scaled by α, this step's border
+        num = 0.0
+        for c in range(n_l):
+            for e in range(n_l):
+                num += gram[c, e] * s_loc[c] * s_ref[e]
+        alpha = num / den if den > 0.0 else 1.0
+        r_0[:] = 0.0
+        x_0[:] = 0.0
+        for c in range(n_l):
+            wr, wx = s_loc[c], s_loc[c] / alpha
+            if wr != 0.0:
+                rp, xp = r_parts[c], x_parts[c]
+                for p in range(r_0.shape[0]):
+                    r_0[p] += wr * rp[p]
+                for p in range(x_0.shape[0]):
+                    x_0[p] += wx * xp[p]
+        for p in range(r_t.shape[0]):
+            r_t[p] = r_0[r_pos[p]]
+        for p in range(x_t.shape[0]):
+            x_t[p] = x_0[x_pos[p]]
+        schur_t[:] = s_bb
+        for c in range(n_l):
+            for e in range(n_l):
+                f = s_loc[c] * s_loc[e] / alpha
+                if f != 0.0:
+                    for i in range(nb):
+                        for j in range(nb):
+                            schur_t[i, j] -= f * z_parts[c, e, i, j]
+        singular = bordered.dense_lu(schur_t, piv_t)
         c_q = dt * dt * (0.5 - beta)
         c_v = dt * (1.0 - gamma)
         for i in range(n):
@@ -245,15 +289,19 @@ def newmark_bordered(
         done = 0
         for h in range(history):  # the last accelerations: directions that need no solve
             d = dirs[done]
-            d[:] = a if h == 0 else a_prev
+            d[:] = a if h == 0 else a_prev[h - 1]
             w = images[done]
             _s_product(lp_ptr, lp_idx, s_val, loc, border, s_bb, d, w, xl_a)
             done += _gcr_update(dirs, images, done, x, r)
         converged = np.sqrt(_dot(r, r)) <= tol
         solves = 0
-        while not converged and solves < max_sweeps:
+        while not converged and solves < max_sweeps and not singular:
             d = dirs[done]
-            bordered.bordered_solve(packed, r.reshape((n, 1)), d.reshape((n, 1)), work, border_rhs)
+            for i in range(n):  # the blocks' right-hand sides over α
+                rhs[i] = r[i] / alpha
+            for i in range(nb):
+                rhs[border[i]] = r[border[i]]
+            bordered.bordered_solve(pk, rhs.reshape((n, 1)), d.reshape((n, 1)), work, border_rhs)
             _s_product(lp_ptr, lp_idx, s_val, loc, border, s_bb, d, images[done], xl_a)
             if not _gcr_update(dirs, images, done, x, r):
                 break
@@ -268,10 +316,13 @@ def newmark_bordered(
             total += q_star[i] + v_star[i] + x[i]
         if not np.isfinite(total):
             return step, NON_FINITE, sweeps
+        if history > 1:  # the earlier accelerations move one place back
+            for h in range(history - 3, -1, -1):
+                a_prev[h + 1] = a_prev[h]
+            a_prev[0] = a
         for i in range(n):
             q[i] = q_star[i] + bdt2 * x[i]
             v[i] = v_star[i] + gdt * x[i]
-            a_prev[i] = a[i]
             a[i] = x[i]
         if (step0 + step + 1) % out_every == 0 and saved < out_q.shape[0]:
             out_q[saved] = q

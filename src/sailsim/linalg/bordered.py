@@ -70,6 +70,13 @@ _PACKED = (
     "x_val_ptr",
     "x_val",
 )
+#: The dtype of the column indices the compiled loops gather through: unsigned, so that numba
+#: does not guard each load against a negative (wrap-around) index, which keeps LLVM from
+#: vectorising the loads (measured: the quadrant-local product 2.3× faster, the triangular solves
+#: 1.4×).
+_INDEX = np.uint64
+#: The names of the entries of :attr:`BorderedSolver.packed`, in order.
+PACKED_NAMES = ("border", "schur_lu", "schur_piv", *_PACKED)
 #: Pointer arrays (one entry per group, plus the end) and the array each points into.
 _POINTERS = (
     ("lu_row", "u_dinv"),
@@ -330,13 +337,32 @@ class BorderedSolver:
         self.groups = [members for _, members in groups]
 
         # -- the border: couplings, Xᵢ = Aᵢ⁻¹ Cᵢ and the Schur complement ----------------------
+        couplings = self._couplings(values, a.dtype)
         schur = layout.dense(values, (n_border, n_border), layout.border_block, self.dtype)
-        couplings: list = [None] * len(blocks)  # per block: (rows, Rᵢ rows, columns, Xᵢ columns)
-        for lu, members in zip(factors, self.groups, strict=True):
+        for rows, rb, cols, xb in couplings:
+            if cols.size and rows.size:
+                schur[np.ix_(rows, cols)] -= rb @ xb
+        if n_border:
+            if not np.all(np.isfinite(schur)):
+                raise RuntimeError("the Schur complement on the border is not finite")
+            schur_lu, schur_piv = scipy.linalg.lu_factor(schur, check_finite=False)
+            if np.any(np.diag(schur_lu) == 0):
+                raise RuntimeError("the Schur complement on the border is exactly singular")
+        else:
+            schur_lu, schur_piv = np.zeros((0, 0), dtype=self.dtype), np.zeros(0, np.int32)
+        self.packed = self._pack(factors, couplings, schur_lu, schur_piv)
+
+    def _couplings(self, values: np.ndarray, dtype) -> list:
+        """Per block of the matrix with CSR data ``values`` (this solver's pattern): (border
+        rows it couples to, those rows of Rᵢ, border columns, Xᵢ = Aᵢ⁻¹ Cᵢ with *this
+        solver's* block factors)."""
+        layout, blocks = self._layout, self.blocks
+        couplings: list = [None] * len(blocks)
+        for lu, members in zip(self._factors, self.groups, strict=True):
             parts = []
             for b in members:
                 cols, entries = layout.columns[b]
-                parts.append(layout.dense(values, (blocks[b].size, cols.size), entries, a.dtype))
+                parts.append(layout.dense(values, (blocks[b].size, cols.size), entries, dtype))
             width = sum(p.shape[1] for p in parts)
             solved = (
                 _solve_superlu(lu, np.hstack(parts))
@@ -348,20 +374,70 @@ class BorderedSolver:
                 xb = solved[:, start : start + part.shape[1]]
                 start += part.shape[1]
                 rows, entries = layout.rows[b]
-                cols = layout.columns[b][0]
-                rb = layout.dense(values, (rows.size, blocks[b].size), entries, a.dtype)
-                if cols.size and rows.size:
-                    schur[np.ix_(rows, cols)] -= rb @ xb
-                couplings[b] = (rows, rb, cols, xb)
-        if n_border:
-            if not np.all(np.isfinite(schur)):
-                raise RuntimeError("the Schur complement on the border is not finite")
-            schur_lu, schur_piv = scipy.linalg.lu_factor(schur, check_finite=False)
-            if np.any(np.diag(schur_lu) == 0):
-                raise RuntimeError("the Schur complement on the border is exactly singular")
-        else:
-            schur_lu, schur_piv = np.zeros((0, 0), dtype=self.dtype), np.zeros(0, np.int32)
-        self.packed = self._pack(factors, couplings, schur_lu, schur_piv)
+                rb = layout.dense(values, (rows.size, blocks[b].size), entries, dtype)
+                couplings[b] = (rows, rb, layout.columns[b][0], xb)
+        return couplings
+
+    def border_terms(self, matrices) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The border terms of other matrices Uₖ of this solver's pattern, laid out for the
+        compiled solve: their border rows Rᵢ and their Xᵢ = A_ref,ᵢ⁻¹ Cᵢ with *this*
+        solver's block factors (A_ref the blocks of the factored matrix), each shaped like the
+        packed ``r_val`` and ``x_val`` (rows ``(len(matrices), size)``), and the Schur
+        products Zₖₗ = Σᵢ Rᵢ(Uₖ) Xᵢ(Uₗ) on the border, (k, l, n_border, n_border).
+
+        A matrix S = Σₖ sₖ Uₖ whose blocks equal α A_ref then has the packed border
+        ``Σₖ sₖ R(Uₖ)``, ``Σₖ (sₖ/α) X(Uₖ)`` and the Schur complement
+        ``S_BB − Σₖₗ sₖ sₗ Zₖₗ / α`` (exactly; approximately where its blocks are only near
+        α A_ref): the bordered Newmark's preconditioner at every step
+        (:mod:`sailsim.simulation.bordered_newmark`)."""
+        nb = self.border.size
+        terms = []
+        for m in matrices:
+            m = _csr(m)
+            if not self._layout.matches(m):
+                raise ValueError("border_terms: a matrix of another sparsity pattern")
+            terms.append(self._couplings(m.data, self.dtype))
+        r_val = np.stack([self._pack_couplings(c)[0] for c in terms])
+        x_val = np.stack([self._pack_couplings(c)[1] for c in terms])
+        z = np.zeros((len(terms), len(terms), nb, nb), dtype=self.dtype)
+        for k, ck in enumerate(terms):
+            for l_, cl in enumerate(terms):
+                for (rows, rb, _, _), (_, _, cols, xb) in zip(ck, cl, strict=True):
+                    if rows.size and cols.size:
+                        z[k, l_][np.ix_(rows, cols)] += rb @ xb
+        return r_val, x_val, z
+
+    def _pack_couplings(self, couplings) -> tuple[np.ndarray, np.ndarray]:
+        """The packed ``r_val`` and ``x_val`` of per-block couplings (:meth:`_couplings`)."""
+        r_parts, x_parts = [], []
+        for lu, members in zip(self._factors, self.groups, strict=True):
+            n, m = self.blocks[members[0]].size, len(members)
+            if n == 0:
+                continue
+            order = np.empty(n, dtype=np.int64)
+            order[lu.perm_c] = np.arange(n)
+            _, r_val, _, x_val = self._coupling_arrays(couplings, members, order)
+            r_parts.append(r_val.ravel())
+            x_parts.append(x_val.ravel())
+        cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0, self.dtype)  # noqa: E731
+        return cat(r_parts), cat(x_parts)
+
+    def _coupling_arrays(self, couplings, members, order):
+        """(rows, r_val, cols, x_val) of one group, in the factor's row ``order``."""
+        n, m = self.blocks[members[0]].size, len(members)
+        n_r = max(couplings[b][0].size for b in members)
+        n_x = max(couplings[b][2].size for b in members)
+        rows = np.full((m, n_r), -1, dtype=np.int64)
+        r_val = np.zeros((n, m, n_r), dtype=self.dtype)
+        cols = np.zeros((m, n_x), dtype=np.int64)
+        x_val = np.zeros((n, m, n_x), dtype=self.dtype)
+        for s, b in enumerate(members):
+            b_rows, b_r, b_cols, b_x = couplings[b]
+            rows[s, : b_rows.size] = b_rows
+            r_val[:, s, : b_rows.size] = b_r[:, order].T
+            cols[s, : b_cols.size] = b_cols
+            x_val[:, s, : b_cols.size] = b_x[order]
+        return rows, r_val, cols, x_val
 
     def refactored(self, matrix) -> BorderedSolver:
         """The solver of another matrix with the same border, blocks and sparsity pattern
@@ -395,15 +471,15 @@ class BorderedSolver:
                 add(key, [counts[name]], np.int64)
             if n == 0:
                 for key in ("l_ptr", "u_ptr"):
-                    add(key, [counts[key.replace("ptr", "idx")]], np.int64)
+                    add(key, [counts[key.replace("ptr", "idx")]], _INDEX)
                 continue
             assert lower is not None and upper is not None  # a non-empty block has a factor
             self.factor_nonzeros += lower.nnz + upper.nnz
             lu = factors[self.groups.index(members)]
             for key, tri in (("l", lower), ("u", upper)):
                 indptr, indices, data = _off_diagonal_rows(tri)
-                add(f"{key}_ptr", indptr + counts[f"{key}_idx"], np.int64)
-                add(f"{key}_idx", indices, np.int64)
+                add(f"{key}_ptr", indptr + counts[f"{key}_idx"], _INDEX)
+                add(f"{key}_idx", indices, _INDEX)
                 add(f"{key}_val", data, factor_dtype)
             add("u_dinv", 1.0 / upper.diagonal(), factor_dtype)
             order = np.empty(n, dtype=np.int64)  # factor row → block position (W[i] = y[order[i]])
@@ -415,18 +491,7 @@ class BorderedSolver:
                 scatter[:, s] = self.blocks[b][order]
             add("gather", gather, np.int64)
             add("scatter", scatter, np.int64)
-            n_r = max(couplings[b][0].size for b in members)
-            n_x = max(couplings[b][2].size for b in members)
-            rows = np.full((m, n_r), -1, dtype=np.int64)
-            r_val = np.zeros((n, m, n_r), dtype=self.dtype)
-            cols = np.zeros((m, n_x), dtype=np.int64)
-            x_val = np.zeros((n, m, n_x), dtype=self.dtype)
-            for s, b in enumerate(members):
-                b_rows, b_r, b_cols, b_x = couplings[b]
-                rows[s, : b_rows.size] = b_rows
-                r_val[:, s, : b_rows.size] = b_r[:, order].T
-                cols[s, : b_cols.size] = b_cols
-                x_val[:, s, : b_cols.size] = b_x[order]
+            rows, r_val, cols, x_val = self._coupling_arrays(couplings, members, order)
             add("r_rows", rows, np.int64)
             add("r_val", r_val, self.dtype)
             add("x_cols", cols, np.int64)
@@ -434,6 +499,10 @@ class BorderedSolver:
         for key, name in _POINTERS:
             add(key, [counts[name]], np.int64)
         dtypes = {
+            "l_ptr": _INDEX,
+            "l_idx": _INDEX,
+            "u_ptr": _INDEX,
+            "u_idx": _INDEX,
             "l_val": factor_dtype,
             "u_val": factor_dtype,
             "u_dinv": factor_dtype,

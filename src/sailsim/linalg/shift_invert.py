@@ -88,6 +88,7 @@ def _shift_invert(mass, gyro, stiff, sigma: float, partition=None, *, identity=0
         solver = BorderedSolver(quadratic, *partition)
         rows = sp.hstack([mass, coupled], format="csr")  # B = [M, G + σM]: rhs = B y
         rows.sum_duplicates()
+        unsigned_indices = rows.indices.astype(np.uint64)  # see linalg.bordered._INDEX
         buffers: dict = {}
         base = np.result_type(solver.dtype, rows.dtype)
 
@@ -108,7 +109,7 @@ def _shift_invert(mass, gyro, stiff, sigma: float, partition=None, *, identity=0
             shift_invert_apply(
                 solver.packed,
                 rows.indptr,
-                rows.indices,
+                unsigned_indices,
                 rows.data,
                 sigma,
                 identity,

@@ -31,6 +31,7 @@ import scipy.sparse as sp
 
 from ..kernels import sparse_newmark as kernel
 from ..linalg import BorderedSolver
+from ..linalg.bordered import PACKED_NAMES as _PACKED_NAMES
 from ..model.layout import arrow_partition
 
 #: Relative residual ‖f − S a‖ / ‖f‖ at which a step's solve is accepted.
@@ -63,6 +64,50 @@ def _union(matrices) -> sp.csr_matrix:
     return total
 
 
+def _shared(parts: np.ndarray, cols: np.ndarray, loc: np.ndarray, n: int):
+    """The packed border values ``parts`` (k, n × m × n_x) of m blocks that share one factor
+    (rows in its order) as those of the first block, (k, n × n_x), and the index of each packed
+    entry there: quadrant s's border column cols[s, t] is the first quadrant's column of the
+    same local coordinate (theory §6: equal local constants). None unless that holds for every
+    value (to 1e-13 of the largest), or where a block has padding (-1)."""
+    m, n_x = cols.shape
+    if n * m * n_x != parts.shape[1] or np.any(cols < 0) or m != loc.shape[0]:
+        return None
+    local = np.full((m, int(loc.max()) + 1), -1)
+    for q in range(m):
+        local[q, loc[q]] = np.arange(loc.shape[1])
+    first = {int(local[0, c]): t for t, c in enumerate(cols[0])}
+    try:
+        column = np.array([[first[int(local[q, c])] for c in cols[q]] for q in range(m)])
+    except KeyError:
+        return None
+    pos = (np.arange(n)[:, None, None] * n_x + column[None, :, :]).ravel()
+    cube = parts.reshape(parts.shape[0], n, m, n_x)
+    compact = np.ascontiguousarray(cube[:, :, 0, :].reshape(parts.shape[0], n * n_x))
+    scale = max(float(np.abs(parts).max()), np.finfo(float).tiny)
+    if np.abs(compact[:, pos] - parts).max() > 1e-13 * scale:
+        return None
+    return compact, pos.astype(np.uint64)
+
+
+def _border_terms(solver: BorderedSolver, data: ArrowConstants, weights: np.ndarray) -> tuple:
+    """The arguments of the step loop's preconditioner for the reference ``solver`` of
+    S = Σ weights[d] U_d (module docstring)."""
+    r_val, x_val, z = solver.border_terms(
+        [data.assemble(np.eye(data.count)[d]) for d in data.local]
+    )
+    packed = dict(zip(_PACKED_NAMES, solver.packed, strict=True))
+    n = int(packed["lu_row"][1] - packed["lu_row"][0]) if packed["lu_row"].size == 2 else 0
+    out = []
+    for values, cols in ((r_val, packed["r_rows"]), (x_val, packed["x_cols"])):
+        shared = None
+        if n:
+            m = packed["slot"][1] // n
+            shared = _shared(values, cols.reshape(m, -1), data.loc.astype(np.int64), n)
+        out.extend(shared or (values, np.arange(values.shape[1], dtype=np.uint64)))
+    return (*out[:2], *out[2:], z, np.ascontiguousarray(weights[data.local]), data.gram)
+
+
 @dataclass(frozen=True)
 class ArrowConstants:
     """The constants of a model laid out for :func:`newmark_bordered`: the distinct matrices
@@ -80,6 +125,7 @@ class ArrowConstants:
     lp_idx: np.ndarray
     lp_val: np.ndarray  # (len(local), nnz)
     bb_val: np.ndarray  # (count, n_border, n_border)
+    gram: np.ndarray  # (len(local),) * 2: Frobenius products of their membrane–membrane parts
     union: sp.csr_matrix  # pattern of every constant
     union_val: np.ndarray  # (count, union.nnz)
 
@@ -156,6 +202,9 @@ def arrow_constants(stack, gyro_stack, dofs) -> ArrowConstants:
     for row, d in enumerate(local):
         part = sp.coo_matrix(restricted[d])
         lp_val[row, _positions(pattern, part)] = part.data
+    membrane = ~in_border[loc[0]]
+    rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
+    inner = lp_val[:, membrane[rows] & membrane[pattern.indices]]
     union = _union(distinct)
     union_val = np.zeros((len(distinct), union.nnz))
     for d, m in enumerate(distinct):
@@ -167,12 +216,13 @@ def arrow_constants(stack, gyro_stack, dofs) -> ArrowConstants:
         count=len(distinct),
         border=border,
         blocks=blocks,
-        loc=np.ascontiguousarray(loc, dtype=np.int64),
+        loc=np.ascontiguousarray(loc, dtype=np.uint64),
         local=local,
-        lp_ptr=pattern.indptr.astype(np.int64),
-        lp_idx=pattern.indices.astype(np.int64),
+        lp_ptr=pattern.indptr.astype(np.uint64),
+        lp_idx=pattern.indices.astype(np.uint64),  # unsigned: see linalg.bordered._INDEX
         lp_val=lp_val,
         bb_val=np.ascontiguousarray(np.stack(bb_val)),
+        gram=inner @ inner.T,
         union=union,
         union_val=union_val,
     )
@@ -207,7 +257,9 @@ def newmark_bordered(
         data = state["arrow"] = arrow_constants(stack, gyro_stack, dofs)
         state["solver"], state["stale"] = None, True
     w_m, w_g, w_k = data.weights(np.atleast_2d(c_m), np.atleast_2d(c_g), np.atleast_2d(c_k))
-    a_prev = state.setdefault("previous_acceleration", np.zeros_like(a))
+    a_prev = state.get("previous_accelerations")
+    if a_prev is None or a_prev.shape[0] != max(HISTORY - 1, 0):
+        a_prev = state["previous_accelerations"] = np.zeros((max(HISTORY - 1, 0), a.size))
     steps = w_m.shape[0]
     done, saved, factorizations, fresh = 0, 0, 0, False
     while done < steps:
@@ -221,11 +273,12 @@ def newmark_bordered(
             s = w_m[row] + gamma * dt * w_g[row] + beta * dt * dt * w_k[row]
             matrix = data.assemble(s)
             old = state.get("solver")
-            state["solver"] = (
+            solver = state["solver"] = (
                 BorderedSolver(matrix, data.border, data.blocks)
                 if old is None
                 else old.refactored(matrix)
             )
+            state["border_terms"] = _border_terms(solver, data, s)
             state["stale"], state["lifetime"] = False, state.get("age", 0)
             state["age"] = 0
             factorizations += 1
@@ -257,6 +310,7 @@ def newmark_bordered(
             RTOL,
             MAX_SWEEPS,
             HISTORY,
+            *state["border_terms"],
         )
         for key, value in (("steps", got), ("sweeps", sweeps), ("factorizations", 0)):
             state[key] = state.get(key, 0) + value
