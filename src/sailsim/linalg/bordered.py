@@ -411,7 +411,7 @@ class BorderedSolver:
         """The packed ``r_val`` and ``x_val`` of per-block couplings (:meth:`_couplings`)."""
         r_parts, x_parts = [], []
         for lu, members in zip(self._factors, self.groups, strict=True):
-            n, m = self.blocks[members[0]].size, len(members)
+            n = self.blocks[members[0]].size
             if n == 0:
                 continue
             order = np.empty(n, dtype=np.int64)
