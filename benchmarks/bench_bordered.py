@@ -332,7 +332,7 @@ def step_pieces(repeat: int) -> None:
                 for p in range(out.shape[0]):
                     out[p] += w * u[p]
 
-    case = NewmarkCase(int(__import__("os").environ.get("PIECES_N", "16")), 5)
+    case = NewmarkCase(16, 5)
     model = case.model
     data = arrow_constants(model.constants.stack, model.gyroscopic_constants(), model.dofs)
     solver = BorderedSolver(case.S, data.border, data.blocks)
@@ -358,9 +358,9 @@ def step_pieces(repeat: int) -> None:
         f"   one bordered solve {t_solve * 1e6:.0f} µs; one product with a quadrant-local "
         f"matrix over the 4 quadrants ({data.lp_idx.size} local nonzeros) "
         f"{t_product * 1e6:.0f} µs; one matrix's local values from its "
-        f"{data.lp_val.shape[0]} constants {t_assemble * 1e6:.0f} µs.\n   A step: about 3 "
-        "solves, 7 products (G q̇*, K q*, 2 history directions, 1 per solve) and the values "
-        "of S, G and K."
+        f"{data.lp_val.shape[0]} constants {t_assemble * 1e6:.0f} µs.\n   A step: about 2 "
+        "solves, 6 products (G q̇*, K q*, 2 history directions, 1 per solve), the values "
+        "of S, G and K, and the border of the preconditioner."
     )
 
 

@@ -293,3 +293,102 @@ def test_frozen_eigenvalues_are_unchanged_from_the_superlu_path(layout, prestres
     monkeypatch.setattr(CyclicSymmetry, "class_partition", lambda self: None)
     old = frozen_eigenvalues(fe, 100.0, 0.7, count=10, method="sparse").eigenvalues
     assert np.abs(new - old).max() < 1e-10 * np.abs(old).max()
+
+
+def test_the_compiled_dense_lu_is_lapacks():
+    """Reference: scipy.linalg.lu_factor (LAPACK getrf) of the same random 16 × 16 matrices.
+    The compiled LU that refactors the preconditioner's Schur complement at every Newmark step
+    runs the same partial-pivoting elimination: the same pivots (random entries make ties
+    impossible in practice), factors equal to 1e-13 of the largest entry (observed ≤ 1e-15)
+    and its solve equal to LAPACK's to 1e-12 relative; an exactly singular matrix is
+    reported."""
+    import scipy.linalg
+
+    from sailsim.kernels.bordered import _dense_lu_solve, dense_lu
+
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        a = rng.standard_normal((16, 16))
+        lu, piv = scipy.linalg.lu_factor(a)
+        mine, mine_piv = a.copy(), np.empty(16, dtype=np.int64)
+        assert not dense_lu(mine, mine_piv)
+        np.testing.assert_array_equal(mine_piv, piv)
+        assert np.abs(mine - lu).max() < 1e-13 * np.abs(lu).max()
+        b = rng.standard_normal((16, 2))
+        x = b.copy()
+        _dense_lu_solve(mine, mine_piv, x)
+        np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=1e-12, atol=0)
+    singular = rng.standard_normal((4, 4))
+    singular[:, 3] = singular[:, 0]
+    singular[3] = 0.0
+    assert dense_lu(singular, np.empty(4, dtype=np.int64))
+
+
+@pytest.mark.parametrize("layout", [FULL_SAIL, SINGLE_QUADRANT], ids=lambda x: x.name)
+def test_border_terms_rebuild_the_factored_matrix_border(layout):
+    """Reference: the packed border of the BorderedSolver of S = Σ s_d U_d itself (P2, N = 4,
+    the Newmark matrix's weights at L = 10 m). The per-constant terms of
+    ``border_terms`` with that solver's factors must give back its rows Σ s_d R(U_d), its
+    columns Σ s_d X(U_d) and its Schur complement S_BB − Σ s_d s_e Z_de exactly up to
+    rounding (1e-12 of the largest entry; observed ≤ 2e-15). The shared quadrant layout of the
+    step loop (one block's values, gathered for the four) must reproduce them exactly too, and
+    is found for both layouts."""
+    import scipy.linalg
+
+    from sailsim.simulation.bordered_newmark import _border_terms, arrow_constants
+
+    model = _model(2, 4, layout)
+    data = arrow_constants(model.constants.stack, model.gyroscopic_constants(), model.dofs)
+    coefficients = model.coefficients(np.array([10.0]), np.array([0.3]), np.array([0.1]))
+    w_m, w_g, w_k = data.weights(*coefficients)
+    weights = w_m[0] + 0.5e-3 * w_g[0] + 0.25e-6 * w_k[0]
+    solver = BorderedSolver(data.assemble(weights), data.border, data.blocks)
+    unit = [data.assemble(np.eye(data.count)[d]) for d in data.local]
+    r_val, x_val, z = solver.border_terms(unit)
+    packed = solver.packed
+    s = weights[data.local]
+    for got, want in ((s @ r_val, packed[17]), (s @ x_val, packed[21])):
+        assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
+    schur = np.einsum("c,cij->ij", weights, data.bb_val) - np.einsum("k,l,klij->ij", s, s, z)
+    lu, _ = scipy.linalg.lu_factor(schur)
+    assert np.abs(lu - packed[1]).max() <= 1e-12 * np.abs(packed[1]).max()
+    r0, r_pos, x0, x_pos, *_ = _border_terms(solver, data, weights)
+    assert r0.shape[1] * len(data.blocks) == r_val.shape[1] == r_pos.size
+    assert x0.shape[1] * len(data.blocks) == x_val.shape[1] == x_pos.size
+    np.testing.assert_array_equal(r0[:, r_pos.astype(np.int64)], r_val)
+    np.testing.assert_array_equal(x0[:, x_pos.astype(np.int64)], x_val)
+
+
+@pytest.mark.parametrize("layout", [FULL_SAIL, SINGLE_QUADRANT], ids=lambda x: x.name)
+def test_one_reference_serves_a_whole_deployment(layout, monkeypatch):
+    """Reference: the measurements of the preconditioner in sailsim.simulation.bordered_newmark
+    (the reference's quadrant blocks scaled by α, the step's own border). Over the first 2000
+    steps of the paper deployment (P2, N = 4, Δt = 1 ms, 2 s, the cosine profile from rest) one
+    factorization serves every step (observed 1; bound 2; the whole stale reference needed 14
+    here), at no more than the three solves a step of the old scheme (observed 2.9), and the
+    history equals the dense Newmark of the same model to 1e-10 of its largest value (observed
+    1e-12), the tolerance of the C4 comparison above."""
+    conf = sailsim.load_preset("paper-deployment")
+    profile = profile_from_config(conf.deployment.profile)
+    fe = _model(2, 4, layout)
+    initial = initial_state_from_config(fe, conf.deployment)
+    kw = dict(time_step=1e-3, duration=2.0, output_every=25)
+    import sailsim.simulation.bordered_newmark as bordered_newmark
+
+    states = []
+    original = bordered_newmark.newmark_bordered
+
+    def recording(*args):
+        states.append(args[-1])
+        return original(*args)
+
+    monkeypatch.setattr(bordered_newmark, "newmark_bordered", recording)
+    dense = simulate(fe, profile, initial, method="dense", **kw)
+    sparse = simulate(fe, profile, initial, method="sparse", **kw)
+    assert "bordered" in sparse.attrs["solver"]
+    state = states[-1]
+    assert all(s is state for s in states) and state["steps"] == 2000
+    assert state["factorizations"] <= 2
+    assert state["sweeps"] <= 3 * state["steps"]
+    scale = np.abs(dense.q.values).max()
+    assert np.abs(sparse.q.values - dense.q.values).max() < 1e-10 * scale

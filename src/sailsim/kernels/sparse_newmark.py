@@ -9,8 +9,9 @@ serves all quadrants at once.
 
 The solve is GCR, the minimal-residual iteration a = Σ θ_j d_j over S-orthonormalised
 directions d_j: first the last ``history`` accelerations (no solve needed), then
-d = S_ref⁻¹ r with the bordered factor of S at an earlier step
-(:func:`sailsim.kernels.bordered.bordered_solve`; S changes by O(Δt) per step), until
+d = P⁻¹ r, P the bordered matrix with the quadrant factor of S at an earlier step scaled by α
+and this step's exact border (:func:`sailsim.kernels.bordered.bordered_solve` on a packed
+factor whose border arrays are refreshed every step; S changes by O(Δt) per step), until
 ‖f − S a‖ ≤ ``rtol`` ‖f‖. When ``max_sweeps`` solves do not reach that, the loop stops before
 the step and asks for a new reference (status STALE); the first step after a new factorization
 (``fresh``) is accepted as it is.

@@ -2,24 +2,34 @@
 §6, §8.2), at a cost per step that grows with the nonzeros of one quadrant's block.
 
 Each step solves S a = f with the effective matrix S = M + γΔt G + βΔt² K at t_{n+1}. S is a
-combination of constant matrices with coefficients that change by O(Δt) per step, so the
-bordered LU (:class:`sailsim.linalg.BorderedSolver`: one sparse factor for the four equal
-quadrant blocks, dense Schur complement on the boom coordinates) of S at an earlier step, the
-*reference*, is an excellent preconditioner. The compiled step loop
-(:func:`sailsim.kernels.sparse_newmark.newmark_bordered`) solves each step by GCR: the
-minimal-residual combination of the last two accelerations and of the directions
-d = S_ref⁻¹ r, S-orthogonalised; the products S d, G q̇* and K q* are formed from the constants
-restricted to one quadrant (theory §6), never assembling S. A step is accepted at
-‖f − S a‖ ≤ ``RTOL`` ‖f‖, the accuracy of the LU-with-refinement scheme it replaces; when
-``MAX_SWEEPS`` solves do not reach it, S is factored anew: S of the step half the previous
-reference's lifetime ahead, so that the new one serves steps on both sides of its own (and S of
-that very step if such a reference fails at once; a reference of the step itself is always
-accepted, as today's refinement accepts its fresh LU).
+combination Σ s_d(t) U_d of constant matrices whose weights change by O(Δt) per step. The
+compiled step loop (:func:`sailsim.kernels.sparse_newmark.newmark_bordered`) solves each step
+by GCR: the minimal-residual combination of the last ``HISTORY`` accelerations and of the
+directions d = P⁻¹ r, S-orthogonalised; the products S d, G q̇* and K q* are formed from the
+constants restricted to one quadrant (theory §6), never assembling S.
 
-Measured on the paper's deployment (P2, N = 8 and 16, Δt = 1e-3 s, L̇ ≈ 0.3 m/s): plain
-iterative refinement a ← a + S_ref⁻¹ r gains a factor ≈ 5e-5 per sweep and per step since the
-reference, GCR about 50 times more, and the two history directions another 1e2–1e3 on the
-first sweep, so that three solves reach 1e-13 for ≈ 300 steps after each factorization.
+The preconditioner P of a step is S itself except in the quadrant blocks, which are those of a
+*reference* S_ref scaled by one number α (the least-squares fit of the step's block values):
+one sparse factor of the reference's quadrant block (:class:`sailsim.linalg.BorderedSolver`)
+serves every step, while the step's own border is exact, its rows R, its columns
+X = (α A_ref)⁻¹ C and its Schur complement (n_border² entries) formed from per-constant terms
+prepared once per reference (:meth:`sailsim.linalg.BorderedSolver.border_terms`) and factored
+at every step. Why: the border carries what changes fastest. The boom and membrane masses grow
+as different powers of L, so S_ref⁻¹ S drifts by 2ΔL/L ≈ 5e-5 a step at the paper's rate,
+while the quadrant blocks alone, once scaled, drift by about 1e-8 a step (measured, P2 N = 8;
+theory §8.2).
+
+A step is accepted at ‖f − S a‖ ≤ ``RTOL`` ‖f‖, the accuracy of the LU-with-refinement
+scheme it replaces; when ``MAX_SWEEPS`` solves do not reach it, a new reference is factored:
+S of the step half the previous reference's lifetime ahead, so that the new one serves steps
+on both sides of its own (and S of that very step if such a reference fails at once; a
+reference of the step itself is exact and always accepted).
+
+Measured on the paper's deployment (P2, Δt = 1e-3 s, L̇ ≈ 0.3 m/s, 3000 steps): the history
+directions leave a residual of about 1e-3 to 1e-4, and each solve gains about 1e-9 × the
+reference's age in steps, so two solves reach 1e-13 and one reference serves the whole run
+(N = 8, 16 and 32); the old preconditioner (the whole stale S_ref) needed three solves and a
+new factorization every ≈ 300 steps.
 """
 
 from __future__ import annotations
@@ -37,13 +47,15 @@ from ..model.layout import arrow_partition
 #: Relative residual ‖f − S a‖ / ‖f‖ at which a step's solve is accepted.
 RTOL = 1e-13
 #: Bordered solves per step before the reference factorization is renewed. Measured (P2,
-#: N = 16, 3000 steps at Δt = 1e-3 s, L̇ = 0.3 m/s): two need a factorization every ≈ 12
-#: steps, three every ≈ 330 (three solves a step either way once the reference is a few steps
-#: old), and a factorization costs about as much as 40 solves; three is faster also at N = 32
-#: (even with factors recomputed on the fixed pattern, 5 times cheaper than SuperLU's).
+#: N = 16 and 32, 3000 and 600 steps at Δt = 1e-3 s, L̇ = 0.3 m/s): two solves a step, one
+#: factorization for the whole run; the third is a margin for faster deployments, where the
+#: reference ages faster.
 MAX_SWEEPS = 3
-#: Earlier accelerations added as GCR directions (each costs a product with S, no solve):
-#: with none, one, two, the same run needed 60, 27, 7 factorizations.
+#: Accelerations of the last steps used as GCR directions (each costs a product with S, no
+#: solve). Measured on the same runs: 2, 3, 4, 5, 6 of them leave 2.00, 1.98, 1.85, 1.43, 1.01
+#: solves a step, but a product costs about a fifth of a solve and the Gram–Schmidt work grows
+#: with their number: two take 0.36 ms a step at N = 16 and 1.8 ms at N = 32, six 0.38 and
+#: 2.1 ms (best of three runs, load ≈ 1), so two.
 HISTORY = 2
 
 

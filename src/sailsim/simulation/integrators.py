@@ -185,7 +185,10 @@ class DenseNewmark(Integrator):
 
 class SparseNewmark(Integrator):
     name = "sparse"
-    solver = "sparse Newmark (bordered LU of a reference step reused, GCR to 1e-13)"
+    solver = (
+        "sparse Newmark (bordered: a reference step's quadrant factor with each step's own "
+        "border, GCR to 1e-13)"
+    )
     needs_sparse = True
 
     def __init__(self, model: SailModel) -> None:
