@@ -13,7 +13,7 @@ import sailsim
 import sailsim.modal
 import sailsim.stability.sparse
 from sailsim.linalg import BorderedSolver, NotBorderedError, check_arrow
-from sailsim.linalg.bordered import _ArrowLayout
+from sailsim.linalg.bordered import PACKED_NAMES, _ArrowLayout
 from sailsim.linalg.shift_invert import cyclic_blocks
 from sailsim.model.initial import initial_state_from_config
 from sailsim.model.layout import FULL_SAIL, SINGLE_QUADRANT, arrow_partition
@@ -345,18 +345,19 @@ def test_border_terms_rebuild_the_factored_matrix_border(layout):
     solver = BorderedSolver(data.assemble(weights), data.border, data.blocks)
     unit = [data.assemble(np.eye(data.count)[d]) for d in data.local]
     r_val, x_val, z = solver.border_terms(unit)
-    packed = solver.packed
+    packed = dict(zip(PACKED_NAMES, solver.packed, strict=True))
     s = weights[data.local]
-    for got, want in ((s @ r_val, packed[17]), (s @ x_val, packed[21])):
+    for got, want in ((s @ r_val, packed["r_val"]), (s @ x_val, packed["x_val"])):
         assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
     schur = np.einsum("c,cij->ij", weights, data.bb_val) - np.einsum("k,l,klij->ij", s, s, z)
     lu, _ = scipy.linalg.lu_factor(schur)
-    assert np.abs(lu - packed[1]).max() <= 1e-12 * np.abs(packed[1]).max()
-    r0, r_pos, x0, x_pos, *_ = _border_terms(solver, data, weights)
-    assert r0.shape[1] * len(data.blocks) == r_val.shape[1] == r_pos.size
-    assert x0.shape[1] * len(data.blocks) == x_val.shape[1] == x_pos.size
-    np.testing.assert_array_equal(r0[:, r_pos.astype(np.int64)], r_val)
-    np.testing.assert_array_equal(x0[:, x_pos.astype(np.int64)], x_val)
+    assert np.abs(lu - packed["schur_lu"]).max() <= 1e-12 * np.abs(packed["schur_lu"]).max()
+    n = data.blocks[0].size
+    r0, r_map, x0, x_map, *_ = _border_terms(solver, data, weights)
+    for compact, row_of, full in ((r0, r_map, r_val), (x0, x_map, x_val)):
+        assert compact.shape[1] * len(data.blocks) == full.shape[1] == row_of.size * n
+        rows = compact.reshape(len(compact), -1, n)[:, row_of]
+        np.testing.assert_array_equal(rows.reshape(full.shape), full)
 
 
 @pytest.mark.parametrize("layout", [FULL_SAIL, SINGLE_QUADRANT], ids=lambda x: x.name)

@@ -152,18 +152,25 @@ def bordered_solve(packed, rhs, out, work, border_rhs):
     ``border_rhs``: (n_border, k) of the result dtype.
 
     ``packed`` = (border, schur_lu, schur_piv, lu_row, l_ptr, l_idx, l_val, u_ptr, u_idx,
-    u_val, u_dinv, slot_ptr, gather, scatter, r_ptr, r_rows, r_val_ptr, r_val, x_ptr, x_cols,
-    x_val_ptr, x_val), by group g of m_g equal blocks of size n_g sharing one factor:
+    u_val, u_dinv, slot_ptr, gather, scatter, r_ptr, r_rows, r_val_ptr, r_val, r_map, x_ptr,
+    x_cols, x_val_ptr, x_val, x_map), by group g of m_g equal blocks of size n_g sharing one
+    factor:
 
     * the factor, rows lu_row[g] … lu_row[g + 1] of u_dinv (the inverse diagonal of U), its
       row pointers from lu_row[g] + g in l_ptr and u_ptr (CSR without the diagonal);
     * the workspace W (n_g, m_g) of the group's right-hand sides side by side: W[i, s] =
       rhs[gather[o + i m_g + s]] and out[scatter[o + i m_g + s]] = W[i, s], o = slot_ptr[g];
     * the border rows that block s couples to, r_rows[r_ptr[g]:r_ptr[g + 1]] as (m_g, n_r)
-      (−1 where a block has fewer), with those rows of Rᵢ as r_val (n_g, m_g, n_r) from
-      r_val_ptr[g]; the border columns it couples to, x_cols (m_g, n_x) from x_ptr[g] (padded
-      with zeros), with those columns of Xᵢ = Aᵢ⁻¹ Cᵢ as x_val (n_g, m_g, n_x) from x_val_ptr[g].
-      Both are ordered like W's rows (the factor's), so that they act on W directly.
+      (−1 where a block has fewer), with those rows of Rᵢ among the rows of r_val (·, n_g)
+      from r_val_ptr[g], row r_map[r_ptr[g] + s n_r + t] for block s's t-th border row; the
+      border columns it couples to, x_cols (m_g, n_x) from x_ptr[g] (padded with zeros), with
+      those columns of Xᵢ = Aᵢ⁻¹ Cᵢ among the rows of x_val (·, n_g) from x_val_ptr[g], row
+      x_map[x_ptr[g] + s n_x + t]. :class:`sailsim.linalg.BorderedSolver` stores every block's
+      own rows (the maps count up); blocks with equal values may share rows (the Newmark
+      loop's four quadrants).
+      Both run along W's rows (the factor's order), block by block and row by row of the
+      border, so that each acts on a block's solution as a contiguous dot product or update
+      (vectorised; the row-major (n_g, m_g, n_r) layout was 3× slower).
     """
     (
         border,
@@ -184,10 +191,12 @@ def bordered_solve(packed, rhs, out, work, border_rhs):
         r_rows,
         r_val_ptr,
         r_val,
+        r_map,
         x_ptr,
         x_cols,
         x_val_ptr,
         x_val,
+        x_map,
     ) = packed
     k = rhs.shape[1]
     nb = border.shape[0]
@@ -214,18 +223,23 @@ def bordered_solve(packed, rhs, out, work, border_rhs):
         n_r = (r_ptr[g + 1] - r_ptr[g]) // m
         if n_r:
             rows = r_rows[r_ptr[g] : r_ptr[g + 1]]
-            vals = r_val[r_val_ptr[g] : r_val_ptr[g + 1]].reshape((n, m * n_r))
+            row_of = r_map[r_ptr[g] : r_ptr[g + 1]]
+            vals = r_val[r_val_ptr[g] : r_val_ptr[g + 1]]
+            vals = vals.reshape((vals.shape[0] // n, n))
+            col = np.empty(n, dtype=W.dtype)
             for j in range(k):
-                acc = np.zeros(m * n_r, dtype=W.dtype)
-                for i in range(n):
-                    v = vals[i]
-                    for s in range(m):
-                        w = W[i, s * k + j]
-                        for t in range(n_r):
-                            acc[s * n_r + t] += v[s * n_r + t] * w
-                for st in range(m * n_r):
-                    if rows[st] >= 0:
-                        border_rhs[rows[st], j] -= acc[st]
+                for s in range(m):  # one block's solution as a contiguous vector, then dots
+                    for i in range(n):
+                        col[i] = W[i, s * k + j]
+                    for t in range(n_r):
+                        row = rows[s * n_r + t]
+                        if row < 0:
+                            continue
+                        v = vals[row_of[s * n_r + t]]
+                        acc = col[0] * 0.0
+                        for i in range(n):
+                            acc += v[i] * col[i]
+                        border_rhs[row, j] -= acc
     # 2. the Schur system on the border
     if nb:
         _dense_lu_solve(schur_lu, schur_piv, border_rhs)
@@ -240,18 +254,21 @@ def bordered_solve(packed, rhs, out, work, border_rhs):
         n_x = (x_ptr[g + 1] - x_ptr[g]) // m
         if nb and n_x:
             cols = x_cols[x_ptr[g] : x_ptr[g + 1]]
-            vals = x_val[x_val_ptr[g] : x_val_ptr[g + 1]].reshape((n, m * n_x))
+            row_of = x_map[x_ptr[g] : x_ptr[g + 1]]
+            vals = x_val[x_val_ptr[g] : x_val_ptr[g + 1]]
+            vals = vals.reshape((vals.shape[0] // n, n))
+            col = np.empty(n, dtype=W.dtype)
             for j in range(k):
-                xb = np.empty(m * n_x, dtype=W.dtype)
-                for st in range(m * n_x):
-                    xb[st] = border_rhs[cols[st], j]
-                for i in range(n):
-                    v = vals[i]
-                    for s in range(m):
-                        acc = W[i, s * k + j] * 0.0
-                        for t in range(n_x):
-                            acc += v[s * n_x + t] * xb[s * n_x + t]
-                        W[i, s * k + j] -= acc
+                for s in range(m):  # one block's column, less its X columns times x_B
+                    for i in range(n):
+                        col[i] = W[i, s * k + j]
+                    for t in range(n_x):
+                        xb = border_rhs[cols[s * n_x + t], j]
+                        v = vals[row_of[s * n_x + t]]
+                        for i in range(n):
+                            col[i] -= v[i] * xb
+                    for i in range(n):
+                        W[i, s * k + j] = col[i]
         for i in range(n):
             for s in range(m):
                 dst = scatter[o + i * m + s]

@@ -145,9 +145,9 @@ def newmark_bordered(
     max_sweeps,
     history,
     r_parts,
-    r_pos,
+    r_map,
     x_parts,
-    x_pos,
+    x_map,
     z_parts,
     s_ref,
     gram,
@@ -168,9 +168,9 @@ def newmark_bordered(
     least-squares fit of the step's block values to the reference's, from ``gram`` (n_l, n_l),
     the Frobenius products of the constants' membrane parts, and ``s_ref`` (n_l), the
     reference's weights of the local constants) with the step's exact border: rows
-    Σ s_k ``r_parts[k]``, columns Σ (s_k/α) ``x_parts[k]`` (each gathered into the packed
-    layout through ``r_pos``, ``x_pos``: the blocks that share one factor share these values,
-    in another column order) and Schur complement
+    Σ s_k ``r_parts[k]``, columns Σ (s_k/α) ``x_parts[k]`` (the rows of the packed r_val and
+    x_val, shared by the blocks through ``r_map``, ``x_map``: the quadrants that share one
+    factor have equal values, in another border order) and Schur complement
     S_BB − Σ s_k s_l ``z_parts[k, l]`` / α (:meth:`sailsim.linalg.BorderedSolver.border_terms`),
     factored anew at every step (n_border² entries)."""
     n = q.shape[0]
@@ -198,13 +198,20 @@ def newmark_bordered(
     border_rhs = np.empty((nb, 1))
     rhs = np.empty(n)
     s_loc = np.empty(n_l)
-    r_t = np.empty(r_pos.shape[0])
-    x_t = np.empty(x_pos.shape[0])
     r_0 = np.empty(r_parts.shape[1])
     x_0 = np.empty(x_parts.shape[1])
+    r_ptr = np.array([0, r_0.shape[0]], dtype=np.int64)
+    x_ptr = np.array([0, x_0.shape[0]], dtype=np.int64)
     schur_t = np.empty((nb, nb))
     piv_t = np.empty(nb, dtype=np.int64)
-    pk = packed[:1] + (schur_t, piv_t) + packed[3:17] + (r_t,) + packed[18:21] + (x_t,)
+    pk = (
+        packed[:1]
+        + (schur_t, piv_t)
+        + packed[3:16]
+        + (r_ptr, r_0, r_map)
+        + packed[19:21]
+        + (x_ptr, x_0, x_map)
+    )
     den = 0.0
     for c in range(n_l):
         for e in range(n_l):
@@ -257,10 +264,6 @@ def newmark_bordered(
                     r_0[p] += wr * rp[p]
                 for p in range(x_0.shape[0]):
                     x_0[p] += wx * xp[p]
-        for p in range(r_t.shape[0]):
-            r_t[p] = r_0[r_pos[p]]
-        for p in range(x_t.shape[0]):
-            x_t[p] = x_0[x_pos[p]]
         schur_t[:] = s_bb
         for c in range(n_l):
             for e in range(n_l):

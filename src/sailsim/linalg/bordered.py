@@ -65,10 +65,12 @@ _PACKED = (
     "r_rows",
     "r_val_ptr",
     "r_val",
+    "r_map",
     "x_ptr",
     "x_cols",
     "x_val_ptr",
     "x_val",
+    "x_map",
 )
 #: The dtype of the column indices the compiled loops gather through: unsigned, so that numba
 #: does not guard each load against a negative (wrap-around) index, which keeps LLVM from
@@ -428,15 +430,15 @@ class BorderedSolver:
         n_r = max(couplings[b][0].size for b in members)
         n_x = max(couplings[b][2].size for b in members)
         rows = np.full((m, n_r), -1, dtype=np.int64)
-        r_val = np.zeros((n, m, n_r), dtype=self.dtype)
+        r_val = np.zeros((m, n_r, n), dtype=self.dtype)
         cols = np.zeros((m, n_x), dtype=np.int64)
-        x_val = np.zeros((n, m, n_x), dtype=self.dtype)
+        x_val = np.zeros((m, n_x, n), dtype=self.dtype)
         for s, b in enumerate(members):
             b_rows, b_r, b_cols, b_x = couplings[b]
             rows[s, : b_rows.size] = b_rows
-            r_val[:, s, : b_rows.size] = b_r[:, order].T
+            r_val[s, : b_rows.size] = b_r[:, order]
             cols[s, : b_cols.size] = b_cols
-            x_val[:, s, : b_cols.size] = b_x[order]
+            x_val[s, : b_cols.size] = b_x[order].T
         return rows, r_val, cols, x_val
 
     def refactored(self, matrix) -> BorderedSolver:
@@ -494,8 +496,10 @@ class BorderedSolver:
             rows, r_val, cols, x_val = self._coupling_arrays(couplings, members, order)
             add("r_rows", rows, np.int64)
             add("r_val", r_val, self.dtype)
+            add("r_map", np.arange(rows.size), np.int64)
             add("x_cols", cols, np.int64)
             add("x_val", x_val, self.dtype)
+            add("x_map", np.arange(cols.size), np.int64)
         for key, name in _POINTERS:
             add(key, [counts[name]], np.int64)
         dtypes = {

@@ -77,11 +77,12 @@ def _union(matrices) -> sp.csr_matrix:
 
 
 def _shared(parts: np.ndarray, cols: np.ndarray, loc: np.ndarray, n: int):
-    """The packed border values ``parts`` (k, n × m × n_x) of m blocks that share one factor
-    (rows in its order) as those of the first block, (k, n × n_x), and the index of each packed
-    entry there: quadrant s's border column cols[s, t] is the first quadrant's column of the
-    same local coordinate (theory §6: equal local constants). None unless that holds for every
-    value (to 1e-13 of the largest), or where a block has padding (-1)."""
+    """The packed border rows ``parts`` (k, m × n_x × n) of m blocks that share one factor
+    (n rows in its order) as those of the first block, (k, n_x × n), and the row there of each
+    block's border row, (m × n_x,): quadrant s's border column cols[s, t] is the first
+    quadrant's column of the same local coordinate (theory §6: equal local constants). None
+    unless that holds for every value (to 1e-13 of the largest), or where a block has padding
+    (-1)."""
     m, n_x = cols.shape
     if n * m * n_x != parts.shape[1] or np.any(cols < 0) or m != loc.shape[0]:
         return None
@@ -90,16 +91,15 @@ def _shared(parts: np.ndarray, cols: np.ndarray, loc: np.ndarray, n: int):
         local[q, loc[q]] = np.arange(loc.shape[1])
     first = {int(local[0, c]): t for t, c in enumerate(cols[0])}
     try:
-        column = np.array([[first[int(local[q, c])] for c in cols[q]] for q in range(m)])
+        row = np.array([[first[int(local[q, c])] for c in cols[q]] for q in range(m)])
     except KeyError:
         return None
-    pos = (np.arange(n)[:, None, None] * n_x + column[None, :, :]).ravel()
-    cube = parts.reshape(parts.shape[0], n, m, n_x)
-    compact = np.ascontiguousarray(cube[:, :, 0, :].reshape(parts.shape[0], n * n_x))
+    cube = parts.reshape(parts.shape[0], m, n_x, n)
+    compact = np.ascontiguousarray(cube[:, 0])
     scale = max(float(np.abs(parts).max()), np.finfo(float).tiny)
-    if np.abs(compact[:, pos] - parts).max() > 1e-13 * scale:
+    if np.abs(compact[:, row] - cube).max() > 1e-13 * scale:
         return None
-    return compact, pos.astype(np.uint64)
+    return compact.reshape(parts.shape[0], n_x * n), row.ravel().astype(np.int64)
 
 
 def _border_terms(solver: BorderedSolver, data: ArrowConstants, weights: np.ndarray) -> tuple:
@@ -109,14 +109,16 @@ def _border_terms(solver: BorderedSolver, data: ArrowConstants, weights: np.ndar
         [data.assemble(np.eye(data.count)[d]) for d in data.local]
     )
     packed = dict(zip(_PACKED_NAMES, solver.packed, strict=True))
-    n = int(packed["lu_row"][1] - packed["lu_row"][0]) if packed["lu_row"].size == 2 else 0
+    if packed["lu_row"].size != 2:  # arrow_constants checked that the quadrants are equal
+        raise ValueError("the bordered Newmark needs one factor for all quadrant blocks")
+    n = int(packed["lu_row"][1] - packed["lu_row"][0])
     out = []
     for values, cols in ((r_val, packed["r_rows"]), (x_val, packed["x_cols"])):
         shared = None
         if n:
             m = packed["slot"][1] // n
             shared = _shared(values, cols.reshape(m, -1), data.loc.astype(np.int64), n)
-        out.extend(shared or (values, np.arange(values.shape[1], dtype=np.uint64)))
+        out.extend(shared or (values, np.arange(cols.size, dtype=np.int64)))
     return (*out[:2], *out[2:], z, np.ascontiguousarray(weights[data.local]), data.gram)
 
 
