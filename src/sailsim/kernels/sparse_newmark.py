@@ -227,14 +227,28 @@ def newmark_bordered(
         g_val[:] = 0.0
         k_val[:] = 0.0
         s_val[:] = 0.0
-        for c in range(n_l):
+        for c in range(n_l):  # each constant is in G or K or both (or M alone): skip zeros
             wg, wk, ws = cg[c], ck[c], s_loc[c]
             u = lp_val[c]
-            for p in range(nnz):
-                f = u[p]
-                g_val[p] += wg * f
-                k_val[p] += wk * f
-                s_val[p] += ws * f
+            if wg != 0.0 and wk != 0.0:
+                for p in range(nnz):
+                    f = u[p]
+                    g_val[p] += wg * f
+                    k_val[p] += wk * f
+                    s_val[p] += ws * f
+            elif wg != 0.0:
+                for p in range(nnz):
+                    f = u[p]
+                    g_val[p] += wg * f
+                    s_val[p] += ws * f
+            elif wk != 0.0:
+                for p in range(nnz):
+                    f = u[p]
+                    k_val[p] += wk * f
+                    s_val[p] += ws * f
+            elif ws != 0.0:
+                for p in range(nnz):
+                    s_val[p] += ws * u[p]
         for i in range(nb):
             for j in range(nb):
                 gs = 0.0
