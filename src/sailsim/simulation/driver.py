@@ -43,10 +43,11 @@ IntegratorName = Literal["auto", "symmetric", "structured", "dense", "sparse"]
 METHODS = ("auto", "symmetric", "structured", "dense", "sparse")
 #: "auto" integrates a finite-element model above this size with the sparse Newmark of
 #: :mod:`sailsim.simulation.bordered_newmark` (below it the densified C4 kernel is faster).
-#: Measured on the paper's deployment, 3 s at Δt = 1e-3 s, setup included (2-core machine):
-#: C4 ÷ bordered time 0.13 at 128 DOF (P2 N = 4), 0.6 at 280 (P2 N = 6, P3 N = 4), 0.8–0.95 at
-#: 380 (P1 N = 14, P2 N = 7), 1.7 at 436 (P3 N = 5), 1.5 at 496 (P2 N = 8).
-SPARSE_SIMULATION_MIN = 400
+#: Measured on the paper's deployment, 3 s at Δt = 1e-3 s, setup included (2-core machine,
+#: ``benchmarks/bench_bordered.py`` section 5, with the per-step border preconditioner):
+#: C4 ÷ bordered time 0.32 at 128 DOF (P2 N = 4), 0.88 at 280 (P2 N = 6), 1.43 at 380
+#: (P2 N = 7), 1.77 at 436 (P3 N = 5), 2.27 at 496 (P2 N = 8).
+SPARSE_SIMULATION_MIN = 300
 
 
 @dataclass(frozen=True)
