@@ -414,7 +414,7 @@ class BorderedSolver:
         r_parts, x_parts = [], []
         for lu, members in zip(self._factors, self.groups, strict=True):
             n = self.blocks[members[0]].size
-            if n == 0:
+            if n == 0 or lu is None:
                 continue
             order = np.empty(n, dtype=np.int64)
             order[lu.perm_c] = np.arange(n)
