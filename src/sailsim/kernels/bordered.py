@@ -90,7 +90,7 @@ def _triangular_solves(W, start, pstart, l_ptr, l_idx, l_val, u_ptr, u_idx, u_va
 def dense_lu(a, piv):
     """LU with partial pivoting of the square ``a`` in place, as LAPACK's getrf (row k swapped
     with piv[k], 0-based, in order; unit lower L below the diagonal, U on and above it), for
-    :func:`_dense_lu_solve`. Returns True if a pivot is exactly zero (singular)."""
+    ``_dense_lu_solve``. Returns True if a pivot is exactly zero (singular)."""
     n = a.shape[0]
     singular = False
     for k in range(n):

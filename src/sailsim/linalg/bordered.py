@@ -77,7 +77,7 @@ _PACKED = (
 #: vectorising the loads (measured: the quadrant-local product 2.3× faster, the triangular solves
 #: 1.4×).
 _INDEX = np.uint64
-#: The names of the entries of :attr:`BorderedSolver.packed`, in order.
+#: The names of the entries of ``BorderedSolver.packed``, in order.
 PACKED_NAMES = ("border", "schur_lu", "schur_piv", *_PACKED)
 #: Pointer arrays (one entry per group, plus the end) and the array each points into.
 _POINTERS = (
