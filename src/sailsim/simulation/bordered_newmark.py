@@ -42,6 +42,7 @@ import scipy.sparse as sp
 from ..kernels import sparse_newmark as kernel
 from ..linalg import BorderedSolver
 from ..linalg.bordered import PACKED_NAMES as _PACKED_NAMES
+from ..linalg.pattern import on_one_pattern
 from ..model.layout import arrow_partition
 
 #: Relative residual ‖f − S a‖ / ‖f‖ at which a step's solve is accepted.
@@ -57,23 +58,6 @@ MAX_SWEEPS = 3
 #: with their number: two take 0.36 ms a step at N = 16 and 1.8 ms at N = 32, six 0.38 and
 #: 2.1 ms (best of three runs, load ≈ 1), so two.
 HISTORY = 2
-
-
-def _positions(pattern: sp.csr_matrix, part) -> np.ndarray:
-    """Index into ``pattern.data`` of every entry of ``part`` (a sub-pattern, COO order)."""
-    part = sp.coo_matrix(part)
-    rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
-    keys = rows * pattern.shape[1] + pattern.indices
-    return np.searchsorted(keys, part.row.astype(np.int64) * pattern.shape[1] + part.col)
-
-
-def _union(matrices) -> sp.csr_matrix:
-    total = sp.csr_matrix(matrices[0].shape)
-    for m in matrices:
-        total = total + abs(sp.csr_matrix(m))
-    total.sum_duplicates()
-    total.sort_indices()
-    return total
 
 
 def _shared(parts: np.ndarray, cols: np.ndarray, loc: np.ndarray, n: int):
@@ -211,19 +195,11 @@ def arrow_constants(stack, gyro_stack, dofs) -> ArrowConstants:
         restricted.append(parts[0])
         bb_val.append(bb)
     local = np.array([d for d, r in enumerate(restricted) if r.nnz], dtype=np.int64)
-    pattern = _union([restricted[d] for d in local])
-    lp_val = np.zeros((local.size, pattern.nnz))
-    for row, d in enumerate(local):
-        part = sp.coo_matrix(restricted[d])
-        lp_val[row, _positions(pattern, part)] = part.data
+    pattern, (lp_val,) = on_one_pattern([restricted[d] for d in local])
     membrane = ~in_border[loc[0]]
     rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
     inner = lp_val[:, membrane[rows] & membrane[pattern.indices]]
-    union = _union(distinct)
-    union_val = np.zeros((len(distinct), union.nnz))
-    for d, m in enumerate(distinct):
-        part = sp.coo_matrix(m)
-        union_val[d, _positions(union, part)] = part.data
+    union, (union_val,) = on_one_pattern(distinct)
     return ArrowConstants(
         source=(stack, gyro_stack),
         slots=(slots[0], slots[1]),

@@ -94,24 +94,10 @@ def _sparse_cyclic(model: SailModel):
 def _on_one_pattern(stack, gyro) -> tuple:
     """((indptr, indices), stack data (len(stack), nnz), gyro data (len(gyro), nnz)) of two
     lists of CSR matrices of one shape, on the union of their patterns."""
-    import scipy.sparse as sp
+    from ..linalg.pattern import on_one_pattern
 
-    coos = [sp.coo_matrix(x) for x in (*stack, *gyro)]
-    n, width = coos[0].shape
-    keys = [c.row.astype(np.int64) * width + c.col for c in coos]
-    key = np.unique(np.concatenate(keys))
-    union = sp.csr_matrix(
-        (np.ones(key.size), (key // width, key % width)), shape=(n, width)
-    )  # rows sorted, each row's columns sorted: the same order as ``key``
-
-    def data(first, matrices):
-        dtype = np.result_type(*(x.dtype for x in matrices), float)
-        out = np.zeros((len(matrices), key.size), dtype=dtype)
-        for i in range(len(matrices)):
-            np.add.at(out[i], np.searchsorted(key, keys[first + i]), coos[first + i].data)
-        return out
-
-    return (union.indptr, union.indices), data(0, stack), data(len(stack), gyro)
+    pattern, (stack_data, gyro_data) = on_one_pattern(stack, gyro)
+    return (pattern.indptr, pattern.indices), stack_data, gyro_data
 
 
 def _class_matrices(pattern, data, coefficients):
