@@ -29,7 +29,9 @@ Measured on the paper's deployment (P2, Δt = 1e-3 s, L̇ ≈ 0.3 m/s, 3000 step
 directions leave a residual of about 1e-3 to 1e-4, and each solve gains about 1e-9 × the
 reference's age in steps, so two solves reach 1e-13 and one reference serves the whole run
 (N = 8, 16 and 32); the old preconditioner (the whole stale S_ref) needed three solves and a
-new factorization every ≈ 300 steps.
+new factorization every ≈ 300 steps. On the paper preset's cosine deployment from rest (P2,
+N = 4, Δt = 1 ms, 2000 steps) the history helps less and a step takes about three solves, but
+one factorization still serves them all (the old preconditioner: 14).
 """
 
 from __future__ import annotations
