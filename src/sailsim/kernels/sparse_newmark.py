@@ -221,7 +221,7 @@ def newmark_bordered(
     for step in range(coef_m.shape[0]):
         cm, cg, ck = coef_m[step, local], coef_g[step, local], coef_k[step, local]
         bm, bg, bk = coef_m[step], coef_g[step], coef_k[step]
-        # the local and boom–boom values of G, K and S at t_{n+1}, in one pass over the constants
+        # the local and boom–boom values of G, K and S at t_{n+1}
         for c in range(n_l):
             s_loc[c] = cm[c] + gdt * cg[c] + bdt2 * ck[c]
         g_val[:] = 0.0

@@ -399,8 +399,9 @@ class BorderedSolver:
             if not self._layout.matches(m):
                 raise ValueError("border_terms: a matrix of another sparsity pattern")
             terms.append(self._couplings(m.data, self.dtype))
-        r_val = np.stack([self._pack_couplings(c)[0] for c in terms])
-        x_val = np.stack([self._pack_couplings(c)[1] for c in terms])
+        packed = [self._pack_couplings(c) for c in terms]
+        r_val = np.stack([r for r, _ in packed])
+        x_val = np.stack([x for _, x in packed])
         z = np.zeros((len(terms), len(terms), nb, nb), dtype=self.dtype)
         for k, ck in enumerate(terms):
             for l_, cl in enumerate(terms):

@@ -105,7 +105,7 @@ def _border_terms(solver: BorderedSolver, data: ArrowConstants, weights: np.ndar
             m = packed["slot"][1] // n
             shared = _shared(values, cols.reshape(m, -1), data.loc.astype(np.int64), n)
         out.extend(shared or (values, np.arange(cols.size, dtype=np.int64)))
-    return (*out[:2], *out[2:], z, np.ascontiguousarray(weights[data.local]), data.gram)
+    return (*out, z, np.ascontiguousarray(weights[data.local]), data.gram)
 
 
 @dataclass(frozen=True)
