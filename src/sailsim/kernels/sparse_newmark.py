@@ -327,7 +327,8 @@ def newmark_bordered(
             solves += 1
             converged = np.sqrt(_dot(r, r)) <= tol
         sweeps += solves
-        if not converged and not (fresh and step == 0):
+        # a fresh reference's own step is exact, unless its refreshed Schur LU is singular
+        if not converged and not (fresh and step == 0 and not singular):
             return step, STALE, sweeps
         total = 0.0
         for i in range(n):
