@@ -310,6 +310,8 @@ def newmark_bordered(
         state["failed"] = status == kernel.STALE and got == 0 and not fresh
         state["age"] = state.get("age", 0) + got
         done += got
+        if status == kernel.STALE and got == 0 and fresh:
+            break  # a reference of this very step failed (singular): no state to go on from
         fresh = False
         if status == kernel.STALE:
             state["stale"] = True
